@@ -17,6 +17,8 @@
 //   # generator = "truck_in_duct"  # keys of mesh::read_truck_in_duct_options (size, elements, ...)
 //   # generator = "square_cylinder"  # keys of mesh::read_square_cylinder_options (width, span, ...)
 //   # file = "mesh.cgns"           # a CGNS mesh, relative to the case file's directory
+//   numbering = "rcm"              # nodes renumbered by reverse Cuthill-McKee for cache locality
+//                                  #   (mesh/renumber.hpp); "as_given" keeps the mesh's numbering
 //
 //   [flow]                         # flow/case_settings.hpp: fluid, schemes, time step, pressure
 //   ...                            #   solver, and [[flow.boundary]] patch = ..., type = ...
@@ -95,6 +97,7 @@
 #include "vehaero/mesh/dual_geometry.hpp"
 #include "vehaero/mesh/halo_exchange.hpp"
 #include "vehaero/mesh/partition.hpp"
+#include "vehaero/mesh/renumber.hpp"
 #include "vehaero/mesh/square_cylinder.hpp"
 #include "vehaero/mesh/truck_in_duct.hpp"
 
@@ -113,6 +116,7 @@ struct MeshSpec {
   mesh::TruckInDuctOptions truck;
   mesh::SquareCylinderOptions cylinder;
   std::string file;
+  bool renumber = true;                  ///< reverse Cuthill-McKee (numbering = "rcm")
   std::vector<std::string> patch_names;  ///< known before the mesh is built (for [flow])
 };
 
@@ -166,6 +170,7 @@ MeshSpec read_mesh(const CaseTable& m, const fs::path& case_dir) {
   const bool has_file = m.has("file"), has_generator = m.has("generator");
   if (has_file == has_generator)
     m.fail(has_file ? "file" : "", "give exactly one of 'generator' and 'file' in [mesh]");
+  s.renumber = m.get_choice("numbering", {"rcm", "as_given"}, "rcm") == "rcm";
   if (has_file) {
     s.kind = MeshSpec::Kind::file;
     fs::path f = m.get_string("file");
@@ -212,7 +217,7 @@ MeshSpec read_mesh(const CaseTable& m, const fs::path& case_dir) {
   return s;
 }
 
-mesh::Mesh build_mesh(const MeshSpec& s) {
+mesh::Mesh generate_or_read_mesh(const MeshSpec& s) {
   switch (s.kind) {
     case MeshSpec::Kind::box:
       return mesh::make_box(s.box);
@@ -224,6 +229,12 @@ mesh::Mesh build_mesh(const MeshSpec& s) {
       break;
   }
   return io::read_cgns_mesh(s.file);
+}
+
+mesh::Mesh build_mesh(const MeshSpec& s) {
+  mesh::Mesh m = generate_or_read_mesh(s);
+  if (s.renumber) mesh::renumber_nodes(m, mesh::reverse_cuthill_mckee(m));
+  return m;
 }
 
 void read_forces(const CaseTable& f, Case& c) {
@@ -317,7 +328,18 @@ struct Domain {
   fv::Geometry geometry;
   mesh::DualGeometry dual;                   // of the global mesh (one rank: the LES wall data)
   std::vector<GlobalIndex> local_to_global;  // per local node (identity on one rank)
+  std::uint64_t fingerprint = 0;             // of the local node coordinates (checkpoints)
 };
+
+/// FNV-1a over the coordinates' bytes, in node order.
+std::uint64_t node_fingerprint(const std::vector<Vec3>& points) {
+  std::uint64_t h = 14695981039346656037ull;
+  for (const Vec3& x : points) {
+    const auto* bytes = reinterpret_cast<const unsigned char*>(x.data());
+    for (std::size_t k = 0; k < 3 * sizeof(Real); ++k) h = (h ^ bytes[k]) * 1099511628211ull;
+  }
+  return h;
+}
 
 void build_domain(Domain& d, const MeshSpec& spec, const Communicator& comm) {
   d.global = build_mesh(spec);
@@ -329,6 +351,7 @@ void build_domain(Domain& d, const MeshSpec& spec, const Communicator& comm) {
     d.local_to_global.resize(static_cast<std::size_t>(d.global.num_nodes()));
     for (std::size_t n = 0; n < d.local_to_global.size(); ++n)
       d.local_to_global[n] = static_cast<GlobalIndex>(n);
+    d.fingerprint = node_fingerprint(d.global.points);
     return;
   }
   const auto part = mesh::partition_nodes(dual, comm.size());
@@ -337,6 +360,7 @@ void build_domain(Domain& d, const MeshSpec& spec, const Communicator& comm) {
   d.layout.emplace(flow::make_parallel_layout(*d.dm, *d.exchange));
   d.geometry = fv::make_geometry(d.dm->mesh.points, d.dm->geometry, d.dm->num_owned);
   d.local_to_global = d.dm->local_to_global;
+  d.fingerprint = node_fingerprint(d.dm->mesh.points);
 }
 
 /// A node field gathered to rank 0 in global order (component c of a vector field), empty
@@ -489,9 +513,13 @@ void write_centrelines(const Case& c, const mesh::Mesh& m, const GlobalFields& g
 
 // ---------------------------------------------------------------------------------------------
 // Checkpoints: this rank's FlowState, raw doubles after a small header. A restart must use the
-// same case and rank count (the partition is deterministic, so the local numbering is the same).
+// same case and rank count (the partition is deterministic, so the local numbering is the same);
+// the header carries a fingerprint of the local node coordinates in their order, so a checkpoint
+// of another mesh or numbering (e.g. one written before [mesh] numbering existed) is refused
+// instead of being read into the wrong nodes.
 
-constexpr char kCheckpointMagic[8] = {'V', 'A', 'F', 'L', 'O', 'W', '0', '1'};
+constexpr char kCheckpointMagic[8] = {'V', 'A', 'F', 'L', 'O', 'W', '0', '2'};
+constexpr char kCheckpointMagicV1[8] = {'V', 'A', 'F', 'L', 'O', 'W', '0', '1'};
 
 std::string checkpoint_name(const std::string& base, const Communicator& comm) {
   return fmt::format("{}.{}of{}", base, comm.rank(), comm.size());
@@ -512,12 +540,14 @@ void read_view(std::istream& in, const View& v, const std::string& path) {
   Kokkos::deep_copy(v, h);
 }
 
-void write_checkpoint(const std::string& path, const flow::FlowState& st, const fv::Geometry& g) {
+void write_checkpoint(const std::string& path, const flow::FlowState& st, const fv::Geometry& g,
+                      std::uint64_t fingerprint) {
   AtomicFile f(path, std::ios::out | std::ios::trunc | std::ios::binary);
   auto& out = f.stream();
   out.write(kCheckpointMagic, sizeof kCheckpointMagic);
   const long long sizes[4] = {g.num_nodes, g.num_edges, g.num_boundary, st.step};
   out.write(reinterpret_cast<const char*>(sizes), sizeof sizes);
+  out.write(reinterpret_cast<const char*>(&fingerprint), sizeof fingerprint);
   const double reals[3] = {st.time, st.previous_dt, st.has_previous_rhs ? 1.0 : 0.0};
   out.write(reinterpret_cast<const char*>(reals), sizeof reals);
   write_view(out, st.velocity);
@@ -529,16 +559,22 @@ void write_checkpoint(const std::string& path, const flow::FlowState& st, const 
   f.commit();
 }
 
-void read_checkpoint(const std::string& path, flow::FlowState& st, const fv::Geometry& g) {
+void read_checkpoint(const std::string& path, flow::FlowState& st, const fv::Geometry& g,
+                     std::uint64_t fingerprint) {
   std::ifstream in(path, std::ios::binary);
   require(in.good(), Location{path, 0, ""}, "cannot open the checkpoint");
   char magic[sizeof kCheckpointMagic];
   in.read(magic, sizeof magic);
+  require(!in || std::memcmp(magic, kCheckpointMagicV1, sizeof magic) != 0, Location{path, 0, ""},
+          "checkpoint of an older vehaero-flow (format 01, before the node renumbering); its nodes "
+          "cannot be matched: start the run again");
   require(in && std::memcmp(magic, kCheckpointMagic, sizeof magic) == 0, Location{path, 0, ""},
           "not a vehaero-flow checkpoint");
   long long sizes[4];
+  std::uint64_t written_fingerprint = 0;
   double reals[3];
   in.read(reinterpret_cast<char*>(sizes), sizeof sizes);
+  in.read(reinterpret_cast<char*>(&written_fingerprint), sizeof written_fingerprint);
   in.read(reinterpret_cast<char*>(reals), sizeof reals);
   require(static_cast<bool>(in), Location{path, 0, ""}, "checkpoint is truncated");
   require(
@@ -546,6 +582,9 @@ void read_checkpoint(const std::string& path, flow::FlowState& st, const fv::Geo
       "checkpoint of {} nodes, {} edges, {} boundary entries; this run has {}, {}, {} (same case and rank "
       "count needed)",
       sizes[0], sizes[1], sizes[2], g.num_nodes, g.num_edges, g.num_boundary);
+  require(written_fingerprint == fingerprint, Location{path, 0, ""},
+          "checkpoint of a mesh with other node positions or numbering (same case, [mesh] numbering "
+          "and rank count needed)");
   st.step = static_cast<long>(sizes[3]);
   st.time = reals[0];
   st.previous_dt = reals[1];
@@ -695,7 +734,7 @@ int run(const Case& c, const std::string& restart, const Communicator& comm) {
     for (int k = 0; k < 3; ++k) u[k] += a * (2 * hash_unit(x, k) - 1);
     return u;
   });
-  if (!restart.empty()) read_checkpoint(checkpoint_name(restart, comm), state, d.geometry);
+  if (!restart.empty()) read_checkpoint(checkpoint_name(restart, comm), state, d.geometry, d.fingerprint);
   const ProbeSet probes = locate_probes(c.probes, d);
   const auto owned_nodes = comm.sum(static_cast<long long>(d.geometry.num_owned));
   if (root) {
@@ -843,7 +882,7 @@ int run(const Case& c, const std::string& restart, const Communicator& comm) {
     if (!c.fields.empty() && ((c.fields_interval > 0 && state.step % c.fields_interval == 0) || last))
       write_fields();
     if (!c.checkpoint.empty() && c.checkpoint_interval > 0 && state.step % c.checkpoint_interval == 0)
-      write_checkpoint(out_path(c, checkpoint_name(c.checkpoint, comm)), state, d.geometry);
+      write_checkpoint(out_path(c, checkpoint_name(c.checkpoint, comm)), state, d.geometry, d.fingerprint);
 
     if (state.step % c.progress_interval == 0 || last) {
       const double per_step = interval_timer.seconds() / static_cast<double>(interval_steps);
@@ -878,7 +917,7 @@ int run(const Case& c, const std::string& restart, const Communicator& comm) {
     if (root) write_centrelines(c, d.global, g, state);
   }
   if (!c.checkpoint.empty())
-    write_checkpoint(out_path(c, checkpoint_name(c.checkpoint, comm)), state, d.geometry);
+    write_checkpoint(out_path(c, checkpoint_name(c.checkpoint, comm)), state, d.geometry, d.fingerprint);
   if (history) history->close();
   if (probe_csv) probe_csv->close();
   if (forces_csv) forces_csv->close();

@@ -9,6 +9,7 @@
 //
 //   bench_flow_step [--size 1.0 | --target-nodes 100000] [--steps 100] [--iterations 200]
 //                   [--elements tetra|hexa|mixed] [--kernel-repeats 50] [--no-solvers]
+//                   [--numbering rcm|as_given]
 //   mpiexec -np 2 bench_flow_step ...
 //   PETSC_OPTIONS=-log_view bench_flow_step --no-solvers   # PETSc's own KSPSolve time in the steps
 //
@@ -162,6 +163,11 @@ int main(int argc, char** argv) {
   app.add_option("--size", size, "truck-in-duct size factor (1: about 96 k nodes)")
       ->check(CLI::PositiveNumber);
   app.add_option("--target-nodes", target_nodes, "choose the size factor for about this many nodes");
+  std::string numbering = "rcm";
+  app.add_option("--numbering", numbering,
+                 "node numbering: rcm (reverse Cuthill-McKee, as vehaero-flow) or as_given")
+      ->check(CLI::IsMember({"rcm", "as_given"}))
+      ->capture_default_str();
   app.add_option("--steps", steps, "timed time steps")->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--warmup", warmup, "untimed steps first")
       ->check(CLI::NonNegativeNumber)
@@ -207,13 +213,14 @@ int main(int argc, char** argv) {
 
     WallTimer setup;
     bench::TruckProblem p;
-    bench::build_truck_problem(p, options, comm);
+    bench::build_truck_problem(p, options, comm, numbering == "rcm");
     const fv::Geometry& g = p.geometry;
     const double mesh_seconds = setup.seconds();
     say(fmt::format(
-        "bench_flow_step: truck in duct, size {:.4f}, {} elements: {} nodes, {} edges, {} rank(s); "
-        "mesh + partition + geometry {:.2f} s\n",
-        options.spacing.size, elements, p.global_nodes, p.global_edges, comm.size(), mesh_seconds));
+        "bench_flow_step: truck in duct, size {:.4f}, {} elements: {} nodes, {} edges, {} rank(s), "
+        "numbering {}; mesh + partition + geometry {:.2f} s\n",
+        options.spacing.size, elements, p.global_nodes, p.global_edges, comm.size(), numbering,
+        mesh_seconds));
     say(fmt::format("  owned nodes per rank: max {}, min {}; local edges max {}\n",
                     static_cast<long long>(comm.max(static_cast<long long>(g.num_owned))),
                     static_cast<long long>(-comm.max(-static_cast<long long>(g.num_owned))),

@@ -244,6 +244,11 @@ int main(int argc, char** argv) {
   app.add_option("--size", size, "truck-in-duct size factor (1: about 96 k nodes)")
       ->check(CLI::PositiveNumber);
   app.add_option("--target-nodes", target_nodes, "choose the size factor for about this many nodes");
+  std::string numbering = "rcm";
+  app.add_option("--numbering", numbering,
+                 "node numbering: rcm (reverse Cuthill-McKee, as vehaero-flow) or as_given")
+      ->check(CLI::IsMember({"rcm", "as_given"}))
+      ->capture_default_str();
   app.add_option("--steps", steps, "timed time steps per variant")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
@@ -295,12 +300,13 @@ int main(int argc, char** argv) {
 
     WallTimer setup;
     bench::TruckProblem p;
-    bench::build_truck_problem(p, options, comm);
+    bench::build_truck_problem(p, options, comm, numbering == "rcm");
     const fv::Geometry& g = p.geometry;
     say(fmt::format(
-        "bench_les_step: truck in duct, size {:.4f}, hexahedra: {} nodes, {} edges, {} rank(s); mesh + "
-        "partition + geometry {:.2f} s\n",
-        options.spacing.size, p.global_nodes, p.global_edges, comm.size(), setup.seconds()));
+        "bench_les_step: truck in duct, size {:.4f}, hexahedra: {} nodes, {} edges, {} rank(s), numbering "
+        "{}; "
+        "mesh + partition + geometry {:.2f} s\n",
+        options.spacing.size, p.global_nodes, p.global_edges, comm.size(), numbering, setup.seconds()));
     say(fmt::format("  load average at start (1, 5, 15 min): {}\n", load_start));
 
     const auto base = bench::truck_headwind_settings(iterations, courant);

@@ -10,6 +10,7 @@ find_dependency(tomlplusplus)
 find_dependency(PETSc)
 find_dependency(CGNS)
 find_dependency(Scotch)
+find_dependency(Boost 1.74)  # header-only use: the Graph Library's reverse Cuthill–McKee (mesh/renumber)
 find_dependency(Kokkos)
 
 # Debian's KokkosConfig.cmake points Kokkos::kokkos at the non-existent /usr/lib/include; the

@@ -6,7 +6,7 @@ set -euo pipefail
 pkgs=(
   build-essential cmake ninja-build pkg-config git clang-format
   libeigen3-dev libtrilinos-kokkos-dev petsc-dev libscotch-dev libptscotch-dev libcgns-dev cgns-convert
-  libfmt-dev libtomlplusplus-dev libcli11-dev
+  libfmt-dev libtomlplusplus-dev libcli11-dev libboost-dev
   openmpi-bin libopenmpi-dev
   python3-matplotlib python3-numpy
 )

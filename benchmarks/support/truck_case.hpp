@@ -11,6 +11,7 @@
 #include "vehaero/mesh/dual_geometry.hpp"
 #include "vehaero/mesh/halo_exchange.hpp"
 #include "vehaero/mesh/partition.hpp"
+#include "vehaero/mesh/renumber.hpp"
 #include "vehaero/mesh/truck_in_duct.hpp"
 
 namespace vehaero::bench {
@@ -26,10 +27,13 @@ struct TruckProblem {
   GlobalIndex global_edges = 0;
 };
 
-/// Builds the mesh on every rank; on several ranks partitions (PT-Scotch) and distributes it.
+/// Builds the mesh on every rank, renumbers its nodes by reverse Cuthill–McKee unless
+/// `renumber` is false (as vehaero-flow does by default), and on several ranks partitions
+/// (PT-Scotch) and distributes it.
 inline void build_truck_problem(TruckProblem& p, const mesh::TruckInDuctOptions& options,
-                                const Communicator& comm) {
+                                const Communicator& comm, bool renumber = true) {
   p.truck = mesh::make_truck_in_duct(options);
+  if (renumber) mesh::renumber_nodes(p.truck.mesh, mesh::reverse_cuthill_mckee(p.truck.mesh));
   p.dual = mesh::build_dual_geometry(p.truck.mesh);
   p.global_nodes = p.truck.mesh.num_nodes();
   p.global_edges = p.dual.num_edges();

@@ -78,6 +78,30 @@ if(TARGET vehaero-flow)
   set_tests_properties(flow_app_continue_first flow_app_continue_second flow_app_continue_agrees
                        flow_app_stop_and_continue flow_app_stop_and_continue_np2 PROPERTIES LABELS "flow;integration" ENVIRONMENT "${VEHAERO_MPI_ENV}")
 
+  # Node numbering: the same case with the generator's numbering ([mesh] numbering = "as_given")
+  # instead of reverse Cuthill-McKee gives the same centrelines up to the order of floating-point
+  # sums (1e-10; the pressure tolerance is 1e-12), and a checkpoint of the renumbered run is
+  # refused by it (the node coordinates' fingerprint differs) without touching its outputs.
+  file(READ ${case} tiny_case_text)
+  string(REPLACE "elements = \"hexa\"" "elements = \"hexa\"\nnumbering = \"as_given\"" as_given_text
+                 "${tiny_case_text}")
+  file(WRITE ${work}/tiny_cavity_as_given.toml "${as_given_text}")
+  add_test(NAME flow_app_as_given
+           COMMAND ${CMAKE_COMMAND} -DAPP=${app} "-DARGS=${work}/tiny_cavity_as_given.toml|--output-dir|${work}/as_given"
+                   "-DEXPECT=300 steps to t" -DOUTPUT_DIR=${work}/as_given -DOUTPUT_FILES=centrelines.csv -P ${script})
+  set_tests_properties(flow_app_as_given PROPERTIES FIXTURES_SETUP flow_app_as_given)
+  add_test(NAME flow_app_numbering_agrees
+           COMMAND ${compare} ${work}/np1/centrelines.csv ${work}/as_given/centrelines.csv 1e-10)
+  set_tests_properties(flow_app_numbering_agrees PROPERTIES FIXTURES_REQUIRED "flow_app_np1;flow_app_as_given")
+  add_test(NAME flow_app_restart_other_numbering
+           COMMAND ${CMAKE_COMMAND} -DAPP=${app}
+                   "-DARGS=${work}/tiny_cavity_as_given.toml|--restart|${work}/half/checkpoint|--output-dir|${work}/as_given_restart"
+                   "-DEXPECT=checkpoint\\.0of1@@other node positions or numbering" -DEXPECT_FAILURE=ON
+                   -DOUTPUT_DIR=${work}/as_given_restart -DNO_OUTPUT=ON -P ${script})
+  set_tests_properties(flow_app_restart_other_numbering PROPERTIES FIXTURES_REQUIRED flow_app_half)
+  set_tests_properties(flow_app_as_given flow_app_numbering_agrees flow_app_restart_other_numbering
+                       PROPERTIES LABELS "flow;integration" ENVIRONMENT "${VEHAERO_MPI_ENV}")
+
   # A misspelt key (line 11 of bad_key.toml): the message names file, line and key, the exit
   # status is non-zero and nothing is written (the output directory is not even created).
   set(bad ${CMAKE_CURRENT_SOURCE_DIR}/bad_key.toml)
