@@ -4,6 +4,7 @@
 #include <catch2/generators/catch_generators.hpp>
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <sstream>
 
 #include "../fv/fv_test_meshes.hpp"
@@ -27,70 +28,107 @@ test::TestMesh make_slab(Index nx, Index ny, Vec3 lengths, mesh::BoxElements ele
 
 }  // namespace
 
-TEST_CASE("laminar channel flow reaches the Poiseuille profile", "[flow][channel]") {
-  // Channel between no-slip walls y = 0 and y = H, inlet at x = 0 with the parabolic profile,
-  // outlet at x = L, free-slip front and back: the exact steady solution is
-  // u = 6 U y (H - y) / H^2, p linear in x, and on a uniform hexahedral slab it is also an exact
-  // steady solution of the discrete equations (central convection of u(y) along x vanishes,
-  // the two-point Laplacian is exact for quadratics, the least-squares gradient for linear p).
-  const Real perturbation = GENERATE(0.0, 0.05);
-  CAPTURE(perturbation);
-  const Real L = 3, H = 1, U = 1, nu = 0.1;  // Re = U H / nu = 10
-  // A perturbed mesh needs interior nodes: two cell layers in z.
-  const auto t =
-      make_slab(24, 16, Vec3(L, H, 0.25), mesh::BoxElements::hexa, perturbation > 0 ? 2 : 1, perturbation);
-  auto exact = [&](const Vec3& x) { return Vec3(6 * U * x[1] * (H - x[1]) / (H * H), 0, 0); };
+namespace {
+
+// Channel between no-slip walls y = 0 and y = H, inlet at x = 0 with the parabolic profile,
+// outlet at x = L, free-slip front and back: the exact steady solution is
+// u = 6 U y (H - y) / H^2, p linear in x with dp/dx = -12 rho nu U / H^2.
+constexpr Real kL = 3, kH = 1, kU = 1, kNu = 0.1;  // Re = U H / nu = 10
+Vec3 poiseuille(const Vec3& x) {
+  return Vec3(6 * kU * x[1] * (kH - x[1]) / (kH * kH), 0, 0);
+}
+
+FlowSettings channel_settings() {
   FlowSettings s;
   s.density = 1.2;
-  s.kinematic_viscosity = nu;
+  s.kinematic_viscosity = kNu;
   s.pressure.rtol = 1e-12;
   s.time_step.target_courant = 0.8;
-  s.boundary["xmin"] = BoundaryCondition::velocity_inlet([&](const Vec3& x, Real) { return exact(x); });
+  s.boundary["xmin"] = BoundaryCondition::velocity_inlet([](const Vec3& x, Real) { return poiseuille(x); });
   s.boundary["xmax"] = BoundaryCondition::outlet(0.0);
   s.boundary["ymin"] = BoundaryCondition::no_slip();
   s.boundary["ymax"] = BoundaryCondition::no_slip();
   s.boundary["zmin"] = BoundaryCondition::free_slip();
   s.boundary["zmax"] = BoundaryCondition::free_slip();
+  return s;
+}
+
+struct ChannelResult {
+  Real velocity_error = 0;  ///< max over nodes and components, relative to the centreline 1.5 U
+  Real pressure_error = 0;  ///< max over nodes, relative to the pressure drop
+  Real worst_balance = 0;   ///< max over steps of |net outflow| / inflow
+};
+
+/// Runs the channel on `t` from `initial` to `end_time` and measures it against the exact solution.
+ChannelResult run_channel(const test::TestMesh& t, const std::function<Vec3(const Vec3&)>& initial,
+                          Real end_time) {
+  const FlowSettings s = channel_settings();
   IncompressibleFlow solver(t.geom, s);
-  auto state = solver.make_state([&](const Vec3&) { return Vec3(U, 0, 0); });
-  Real worst_balance = 0;
-  while (state.time < 6.0) {  // several viscous times H^2 / nu
-    const auto r = solver.advance(state);
-    worst_balance = std::max(worst_balance, std::abs(r.net_outflow) / r.inflow);
-    REQUIRE(r.courant <= 0.8 + 1e-12);
+  auto state = solver.make_state(initial);
+  ChannelResult r;
+  while (state.time < end_time) {
+    const auto rep = solver.advance(state);
+    r.worst_balance = std::max(r.worst_balance, std::abs(rep.net_outflow) / rep.inflow);
+    REQUIRE(rep.courant <= 0.8 + 1e-12);
   }
+  const auto hu = host(state.velocity);
+  const auto hp = host(state.pressure);
+  const Real dpdx = -12 * s.density * kNu * kU / (kH * kH);
+  for (Index n = 0; n < t.geom.num_nodes; ++n) {
+    const Vec3 x = t.mesh.points[static_cast<std::size_t>(n)];
+    const Vec3 ue = poiseuille(x);
+    for (int c = 0; c < 3; ++c)
+      r.velocity_error = std::max(r.velocity_error, std::abs(hu(n, c) - ue[c]) / (1.5 * kU));
+    r.pressure_error = std::max(r.pressure_error, std::abs(hp(n) - dpdx * (x[0] - kL)) / (-dpdx * kL));
+  }
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("laminar channel flow reaches the Poiseuille profile", "[flow][channel]") {
+  // On a uniform hexahedral slab the exact solution is also an exact steady solution of the
+  // discrete equations (central convection of u(y) along x vanishes, the two-point Laplacian is
+  // exact for quadratics, the least-squares gradient for linear p): started from a uniform stream,
+  // several viscous times H^2 / nu later only round-off and the unconverged transient are left.
+  const auto t = make_slab(24, 16, Vec3(kL, kH, 0.25), mesh::BoxElements::hexa);
+  const auto r = run_channel(
+      t, [](const Vec3&) { return Vec3(kU, 0, 0); }, 6.0);
   // Global mass balance every step: the inflow leaves through the outlet up to the pressure
   // solver's tolerance (1e-12 relative), i.e. round-off of the boundary sums.
-  CHECK(worst_balance < 1e-10);
+  CHECK(r.worst_balance < 1e-10);
+  CHECK(r.velocity_error < 1e-3);  // the bound
+  CHECK(r.pressure_error < 1e-6);
+}
 
-  const auto hu = host(state.velocity);
-  Real err = 0;
-  for (Index n = 0; n < t.geom.num_nodes; ++n) {
-    const Vec3 x = t.mesh.points[static_cast<std::size_t>(n)];
-    const Vec3 ue = exact(x);
-    for (int c = 0; c < 3; ++c) err = std::max(err, std::abs(hu(n, c) - ue[c]));
+TEST_CASE("Poiseuille flow on randomly perturbed hexahedra: first order in the max norm, 1e-3 at H/32",
+          "[flow][channel]") {
+  // Interior nodes moved at random by up to 5 % of the spacing; two and four cell layers in z
+  // (a perturbed mesh needs interior nodes). The edge-based operators are not exact here: the
+  // dual-face centroids are off the edge midpoints, so the Laplacian, the edge-midpoint mass
+  // fluxes and the least-squares gradients of a quadratic carry O(perturbation) pointwise errors
+  // that do not fall with h (docs/validation.md, "Poiseuille"); the solution error does, at first
+  // order in the max norm (measured 1.46e-3 at H/16, 7.32e-4 at H/32, ratio 2.0). The steady state
+  // is unique: started from the exact profile it is reached within t = 0.5 (the same digits as a
+  // start from a uniform stream run to t = 6), which keeps the finer mesh cheap.
+  ChannelResult r[2];
+  for (int level = 0; level < 2; ++level) {
+    const Index f = Index(1) << level;
+    const auto t = make_slab(24 * f, 16 * f, Vec3(kL, kH, 0.25), mesh::BoxElements::hexa, 2 * f, 0.05);
+    r[level] = run_channel(t, poiseuille, 1.0);
+    CAPTURE(level, r[level].velocity_error, r[level].pressure_error);
+    CHECK(r[level].worst_balance < 1e-10);
   }
-  // Relative to the centreline velocity 1.5 U. Uniform mesh: the 1e-3 (the discrete
-  // solution is exact there, so this is round-off plus the unconverged transient). Perturbed
-  // mesh: the edge-based Laplacian has a pointwise truncation error of about 0.6 x the
-  // perturbation fraction on randomly perturbed hexahedra (the dual-face centroids are off the
-  // edge midpoints and the edge area vector alone cannot see that), which does not fall with h;
-  // the velocity error converges only slowly (4.8e-3 at h = H/16, 2.9e-3 at H/32 for a 0.15
-  // perturbation). At a 0.05 perturbation we hold 2e-3 (measured 1.5e-3): the 1e-3 is
-  // not reached on perturbed meshes with this operator.
-  CHECK(err / (1.5 * U) < (perturbation > 0 ? 2e-3 : 1e-3));
-
-  // Pressure gradient of Poiseuille flow: dp/dx = -12 rho nu U / H^2.
-  const auto hp = host(state.pressure);
-  Real perr = 0;
-  const Real dpdx = -12 * s.density * nu * U / (H * H);
-  for (Index n = 0; n < t.geom.num_nodes; ++n) {
-    const Vec3 x = t.mesh.points[static_cast<std::size_t>(n)];
-    perr = std::max(perr, std::abs(hp(n) - dpdx * (x[0] - L)));
-  }
-  // The momentum balance turns the Laplacian's truncation error straight into pressure-gradient
-  // error on the perturbed mesh (measured 6.4e-3 of the pressure drop at a 0.05 perturbation).
-  CHECK(perr / (-dpdx * L) < (perturbation > 0 ? 1e-2 : 1e-6));
+  CAPTURE(r[0].velocity_error, r[1].velocity_error);
+  CHECK(r[0].velocity_error < 2e-3);                       // measured 1.46e-3 at H/16
+  CHECK(r[1].velocity_error < 1e-3);                       // the bound, at H/32 (measured 7.3e-4)
+  CHECK(r[0].velocity_error / r[1].velocity_error > 1.7);  // first order: measured 2.0
+  // The pressure takes up the operators' O(perturbation) truncation error and does not converge
+  // in the max norm: 6.4e-3 of the pressure drop at H/16, 1.28e-2 at H/32, both at the inlet's
+  // boundary nodes (where the velocity is prescribed and only the dual cell's continuity sets p;
+  // 4.6e-3 and 5.8e-3 away from the inlet). The mean over the nodes is 1.5e-5. A bound, so that
+  // a change that makes it worse shows:
+  for (const auto& level : r) CHECK(level.pressure_error < 2e-2);
 }
 
 namespace {
