@@ -36,6 +36,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -367,16 +368,30 @@ int main(int argc, char** argv) {
       auto grad = fv::make_tensor("bench::grad", g.num_nodes);
       Kokkos::deep_copy(nu, settings.kinematic_viscosity);
       fv::least_squares_gradient(g, state.velocity, grad);
-      comm.barrier();
-      WallTimer t;
+      // The two kernels are called in turn, kernel_repeats times each, and each reports the
+      // median of its per-call times (all ranks call together): the machine's L3 and memory are
+      // shared with other tenants, and single calls vary by up to +-50 % with them; interleaving
+      // spreads such phases over both alike.
+      const std::function<void()> kernels[2] = {[&] {
+                                                  fv::convection(g, state.mass_flux, state.boundary_mass_flux,
+                                                                 state.velocity, settings.upwind_fraction,
+                                                                 conv);
+                                                },
+                                                [&] { fv::laplacian(g, nu, state.velocity, grad, lap); }};
+      std::vector<double> calls[2];
       for (int r = 0; r < kernel_repeats; ++r)
-        fv::convection(g, state.mass_flux, state.boundary_mass_flux, state.velocity, settings.upwind_fraction,
-                       conv);
-      const double conv_seconds = t.seconds() / kernel_repeats;
-      comm.barrier();
-      t.restart();
-      for (int r = 0; r < kernel_repeats; ++r) fv::laplacian(g, nu, state.velocity, grad, lap);
-      const double lap_seconds = t.seconds() / kernel_repeats;
+        for (int k = 0; k < 2; ++k) {
+          comm.barrier();
+          WallTimer t;
+          kernels[k]();
+          calls[k].push_back(max_over_ranks(comm, t.seconds()));
+        }
+      double median[2];
+      for (int k = 0; k < 2; ++k) {
+        std::sort(calls[k].begin(), calls[k].end());
+        median[k] = calls[k][calls[k].size() / 2];
+      }
+      const double conv_seconds = median[0], lap_seconds = median[1];
       comm.barrier();
       const auto stream = bench::stream_triad();
       // Bytes-moved models (8-byte Real, 4-byte Index), E edges, N nodes, B boundary entries:
@@ -387,27 +402,25 @@ int main(int argc, char** argv) {
       //  laplacian, per edge: indices (8), alpha (8), area (24), delta (24), gamma_i,j (16),
       //    u_i,j (48), grad_i,j (144), out_i,j (96) = 368 B per access; compulsory
       //    E (8 + 8 + 24 + 24) + N (8 + 24 + 72 + 48).
+      //  The edge-row loop (fv/edge_loop.hpp) reads edge_rows (4 N) instead of edge_i (4 E); the
+      //  models keep edge_i's 4 E, which is the larger.
       const double E = g.num_edges, N = g.num_nodes, B = g.num_boundary;
       const double conv_access = 160 * E + 84 * B, conv_min = 16 * E + 72 * N + 84 * B;
       const double lap_access = 368 * E, lap_min = 64 * E + 152 * N;
       const double sum_stream = comm.sum(stream.triad_bytes_per_second);
-      const double conv_rate_access = comm.sum(conv_access / conv_seconds),
-                   conv_rate_min = comm.sum(conv_min / conv_seconds);
-      const double lap_rate_access = comm.sum(lap_access / lap_seconds),
-                   lap_rate_min = comm.sum(lap_min / lap_seconds);
-      say(fmt::format("\nedge-kernel bandwidth ({} repetitions; sums over ranks; GB/s = 1e9 B/s)\n",
+      say(fmt::format("\nedge-kernel bandwidth (median of {} calls; sums over ranks; GB/s = 1e9 B/s)\n",
                       kernel_repeats));
       say(fmt::format("  STREAM triad                   {:7.2f} GB/s\n", sum_stream / 1e9));
-      say(
-          fmt::format("  convection edge kernel        {:8.5f} s per call (rank 0): {:7.2f} GB/s per access "
-                      "({:.0f} % of triad), {:7.2f} GB/s compulsory ({:.0f} %)\n",
-                      conv_seconds, conv_rate_access / 1e9, 100 * conv_rate_access / sum_stream,
-                      conv_rate_min / 1e9, 100 * conv_rate_min / sum_stream));
-      say(
-          fmt::format("  laplacian (diffusion) kernel  {:8.5f} s per call (rank 0): {:7.2f} GB/s per access "
-                      "({:.0f} % of triad), {:7.2f} GB/s compulsory ({:.0f} %)\n",
-                      lap_seconds, lap_rate_access / 1e9, 100 * lap_rate_access / sum_stream,
-                      lap_rate_min / 1e9, 100 * lap_rate_min / sum_stream));
+      auto report = [&](const char* name, double seconds, double access, double compulsory) {
+        const double rate_access = comm.sum(access / seconds), rate_min = comm.sum(compulsory / seconds);
+        say(fmt::format(
+            "  {:<29} {:8.5f} s per call: {:7.2f} GB/s per access ({:.0f} % of triad), {:7.2f} GB/s "
+            "compulsory ({:.0f} %)\n",
+            name, seconds, rate_access / 1e9, 100 * rate_access / sum_stream, rate_min / 1e9,
+            100 * rate_min / sum_stream));
+      };
+      report("convection edge kernel", conv_seconds, conv_access, conv_min);
+      report("laplacian (diffusion) kernel", lap_seconds, lap_access, lap_min);
     }
 
     // ---- 5. pressure solvers to a 1e-6 relative residual on the same matrix and rhs ----

@@ -101,14 +101,14 @@ TEST_CASE("laminar channel flow reaches the Poiseuille profile", "[flow][channel
   CHECK(r.pressure_error < 1e-6);
 }
 
-TEST_CASE("Poiseuille flow on randomly perturbed hexahedra: first order in the max norm, 1e-3 at H/32",
+TEST_CASE("Poiseuille flow on randomly perturbed hexahedra: the error falls with h, below 1e-3 from H/32",
           "[flow][channel]") {
   // Interior nodes moved at random by up to 5 % of the spacing; two and four cell layers in z
   // (a perturbed mesh needs interior nodes). The edge-based operators are not exact here: the
   // dual-face centroids are off the edge midpoints, so the Laplacian, the edge-midpoint mass
   // fluxes and the least-squares gradients of a quadratic carry O(perturbation) pointwise errors
-  // that do not fall with h (docs/validation.md, "Poiseuille"); the solution error does, at first
-  // order in the max norm (measured 1.46e-3 at H/16, 7.32e-4 at H/32, ratio 2.0). The steady state
+  // that do not fall with h (docs/validation.md, "Poiseuille"); the solution error does (max norm
+  // 1.46e-3 at H/16, 7.32e-4 at H/32, 4.59e-4 at H/64: orders 1.0 and 0.7). The steady state
   // is unique: started from the exact profile it is reached within t = 0.5 (the same digits as a
   // start from a uniform stream run to t = 6), which keeps the finer mesh cheap.
   ChannelResult r[2];
@@ -122,7 +122,7 @@ TEST_CASE("Poiseuille flow on randomly perturbed hexahedra: first order in the m
   CAPTURE(r[0].velocity_error, r[1].velocity_error);
   CHECK(r[0].velocity_error < 2e-3);                       // measured 1.46e-3 at H/16
   CHECK(r[1].velocity_error < 1e-3);                       // the issue's bound, at H/32 (measured 7.3e-4)
-  CHECK(r[0].velocity_error / r[1].velocity_error > 1.7);  // first order: measured 2.0
+  CHECK(r[0].velocity_error / r[1].velocity_error > 1.7);  // measured 2.0
   // The pressure takes up the operators' O(perturbation) truncation error and does not converge
   // in the max norm: 6.4e-3 of the pressure drop at H/16, 1.28e-2 at H/32, both at the inlet's
   // boundary nodes (where the velocity is prescribed and only the dual cell's continuity sets p;

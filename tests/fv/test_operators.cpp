@@ -296,3 +296,62 @@ TEST_CASE("Kokkos gradients match the serial reference operators of the mesh mod
     for (int d = 0; d < 3; ++d) err = std::max(err, std::abs(h(n, d) - ls[static_cast<std::size_t>(n)][d]));
   CHECK(err < 1e-11);
 }
+
+TEST_CASE("edge rows: the node-by-node scatter equals the edge-by-edge one", "[fv][edge_rows]") {
+  // Geometry::edge_rows lets scatter_edges() sum each node's own contributions in registers;
+  // without them (extent 0) it loops edge by edge. Both must give the same operators up to the
+  // order of the sums.
+  const auto elements = GENERATE(mesh::BoxElements::hexa, mesh::BoxElements::tetra, mesh::BoxElements::mixed);
+  CAPTURE(name_of(elements));
+  const auto t = make_test_box(elements, 5, 0.15);
+  REQUIRE(t.geom.has_edge_rows());
+  {  // the rows partition the edges by their first node
+    const auto rows = host(t.geom.edge_rows);
+    const auto ei = host(t.geom.edge_i);
+    REQUIRE(rows(0) == 0);
+    REQUIRE(rows(t.geom.num_nodes) == t.geom.num_edges);
+    for (Index n = 0; n < t.geom.num_nodes; ++n)
+      for (Index e = rows(n); e < rows(n + 1); ++e) REQUIRE(ei(e) == n);
+  }
+  fv::Geometry by_edge = t.geom;
+  by_edge.edge_rows = fv::IndexArray();
+  REQUIRE_FALSE(by_edge.has_edge_rows());
+
+  const auto u =
+      sample_vector(t, [](const Vec3& x) { return Vec3(std::sin(x[0]) + x[1], x[2] * x[0], 1 - x[1]); });
+  auto fe = fv::make_scalar("fe", t.geom.num_edges);
+  auto fb = fv::make_scalar("fb", t.geom.num_boundary);
+  fv::edge_flux_of(t.geom, u, 1.0, fe);
+  fv::boundary_flux_of(t.geom, u, 1.0, fb);
+  auto nu = fv::make_scalar("nu", t.geom.num_nodes);
+  Kokkos::deep_copy(nu, 0.3);
+  auto largest_difference = [&](auto&& op) {
+    auto a = fv::make_vector("a", t.geom.num_nodes), b = fv::make_vector("b", t.geom.num_nodes);
+    op(t.geom, a);
+    op(by_edge, b);
+    const auto ha = host(a), hb = host(b);
+    Real diff = 0, scale = 0;
+    for (Index n = 0; n < t.geom.num_nodes; ++n)
+      for (int c = 0; c < 3; ++c) {
+        diff = std::max(diff, std::abs(ha(n, c) - hb(n, c)));
+        scale = std::max(scale, std::abs(ha(n, c)));
+      }
+    REQUIRE(scale > 0);
+    return diff / scale;
+  };
+  CHECK(largest_difference([&](const fv::Geometry& g, const fv::VectorField& out) {
+          fv::convection(g, fe, fb, u, 0.05, out);
+        }) < 1e-14);
+  CHECK(largest_difference([&](const fv::Geometry& g, const fv::VectorField& out) {
+          auto grad = fv::make_tensor("grad", g.num_nodes);
+          fv::least_squares_gradient(g, u, grad);
+          fv::laplacian(g, nu, u, grad, out);
+        }) < 1e-13);
+  CHECK(largest_difference([&](const fv::Geometry& g, const fv::VectorField& out) {
+          auto div = fv::make_scalar("div", g.num_nodes);
+          fv::divergence(g, fe, fb, div);
+          Kokkos::deep_copy(Kokkos::subview(out, Kokkos::ALL, 0), div);
+          Kokkos::deep_copy(Kokkos::subview(out, Kokkos::ALL, 1), div);
+          Kokkos::deep_copy(Kokkos::subview(out, Kokkos::ALL, 2), div);
+        }) < 1e-14);
+}

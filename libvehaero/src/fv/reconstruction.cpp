@@ -124,30 +124,34 @@ void limiter_impl(const Geometry& g, const In& phi, const Grad& grad, Real K, Re
       });
 }
 
-template <class In, class Grad, class Psi, class Out>
-void convection_impl(const Geometry& g, const ScalarField& edge_flux, const ScalarField& boundary_flux,
-                     const In& phi, const Grad& grad, const Psi& psi, const ScalarField& weight, Real beta,
-                     Real kappa, const Out& out) {
+/// `Limited`: some edges carry a region weight (otherwise the weight array is not read and every
+/// edge gets fv::convection's central + upwind face value, in the same arithmetic).
+template <bool Limited, class In, class Grad, class Psi, class Out>
+void convection_kernel(const Geometry& g, const ScalarField& edge_flux, const ScalarField& boundary_flux,
+                       const In& phi, const Grad& grad, const Psi& psi, const ScalarField& weight, Real beta,
+                       Real kappa, const Out& out) {
   constexpr int nc = components<In>();
-  require(beta >= 0 && beta <= 1, "convection_limited: the upwind fraction {} is outside [0, 1]", beta);
   Kokkos::deep_copy(out, 0.0);
   const VectorField delta = g.edge_delta;
   scatter_edges<nc>(
       "fv::convection_limited_edges", g, out, KOKKOS_LAMBDA(Index e, Index i, Index j, Real * f) {
-        const Real m = edge_flux(e), w = weight(e);
+        const Real m = edge_flux(e);
         const bool from_i = m >= 0;
-        const Index up = from_i ? i : j, other = from_i ? j : i;
-        const Real s = from_i ? 1 : -1;  // d = x_other - x_up
-        const Real dx = s * delta(e, 0), dy = s * delta(e, 1), dz = s * delta(e, 2);
-        for (int c = 0; c < nc; ++c) {
-          const Real pu = comp(phi, up, c), po = comp(phi, other, c);
-          Real face = (1 - beta) * 0.5 * (pu + po) + beta * pu;
-          if (w != 0) {
+        const Real central = (1 - beta) * 0.5, wi = from_i ? central + beta : central,
+                   wj = from_i ? central : central + beta;
+        for (int c = 0; c < nc; ++c) f[c] = m * (wi * comp(phi, i, c) + wj * comp(phi, j, c));
+        if constexpr (Limited) {
+          const Real w = weight(e);
+          if (w == 0) return;
+          const Index up = from_i ? i : j, other = from_i ? j : i;
+          const Real s = from_i ? 1 : -1;  // d = x_other - x_up
+          const Real dx = s * delta(e, 0), dy = s * delta(e, 1), dz = s * delta(e, 2);
+          for (int c = 0; c < nc; ++c) {
+            const Real face = wi * comp(phi, i, c) + wj * comp(phi, j, c);
             const Real limited =
-                pu + comp(psi, up, c) * increment(phi, grad, up, other, c, dx, dy, dz, kappa);
-            face = w * limited + (1 - w) * face;
+                comp(phi, up, c) + comp(psi, up, c) * increment(phi, grad, up, other, c, dx, dy, dz, kappa);
+            f[c] = m * (w * limited + (1 - w) * face);
           }
-          f[c] = m * face;
         }
       });
   scatter_boundary<nc>(
@@ -155,6 +159,17 @@ void convection_impl(const Geometry& g, const ScalarField& edge_flux, const Scal
       KOKKOS_LAMBDA(Index b, Index n, Real * f) {
         for (int c = 0; c < nc; ++c) f[c] = boundary_flux(b) * comp(phi, n, c);
       });
+}
+
+template <class In, class Grad, class Psi, class Out>
+void convection_impl(const Geometry& g, const ScalarField& edge_flux, const ScalarField& boundary_flux,
+                     const In& phi, const Grad& grad, const Psi& psi, const ScalarField& weight, Real beta,
+                     Real kappa, const Out& out, bool limited = true) {
+  require(beta >= 0 && beta <= 1, "convection_limited: the upwind fraction {} is outside [0, 1]", beta);
+  if (limited)
+    convection_kernel<true>(g, edge_flux, boundary_flux, phi, grad, psi, weight, beta, kappa, out);
+  else
+    convection_kernel<false>(g, edge_flux, boundary_flux, phi, grad, psi, weight, beta, kappa, out);
 }
 
 }  // namespace
@@ -275,9 +290,9 @@ void VelocityConvection::apply(const ScalarField& edge_flux, const ScalarField& 
     // would wait for it forever.
     if (settings_.scheme == ConvectionScheme::upwind3_limited && settings_.limit && halo_)
       halo_->update(psi_);
-    // The same flux as fv::convection (weights all zero), without the reconstruction work.
+    // The same flux as fv::convection (no region weights read), without the reconstruction work.
     convection_impl(g, edge_flux, boundary_flux, u, grad_u, psi_, weight_, upwind_fraction_, settings_.kappa,
-                    out);
+                    out, false);
     return;
   }
   if (settings_.limit) {
