@@ -9,7 +9,7 @@
 //
 //   bench_flow_step [--size 1.0 | --target-nodes 100000] [--steps 100] [--iterations 200]
 //                   [--elements tetra|hexa|mixed] [--kernel-repeats 50] [--no-solvers]
-//                   [--numbering rcm|as_given]
+//                   [--numbering rcm|as_given|shuffled]
 //   mpiexec -np 2 bench_flow_step ...
 //   PETSC_OPTIONS=-log_view bench_flow_step --no-solvers   # PETSc's own KSPSolve time in the steps
 //
@@ -166,8 +166,10 @@ int main(int argc, char** argv) {
   app.add_option("--target-nodes", target_nodes, "choose the size factor for about this many nodes");
   std::string numbering = "rcm";
   app.add_option("--numbering", numbering,
-                 "node numbering: rcm (reverse Cuthill-McKee, as vehaero-flow) or as_given")
-      ->check(CLI::IsMember({"rcm", "as_given"}))
+                 "node numbering: rcm (reverse Cuthill-McKee, as vehaero-flow), as_given (the generator's) "
+                 "or shuffled "
+                 "(random)")
+      ->check(CLI::IsMember({"rcm", "as_given", "shuffled"}))
       ->capture_default_str();
   app.add_option("--steps", steps, "timed time steps")->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--warmup", warmup, "untimed steps first")
@@ -214,7 +216,7 @@ int main(int argc, char** argv) {
 
     WallTimer setup;
     bench::TruckProblem p;
-    bench::build_truck_problem(p, options, comm, numbering == "rcm");
+    bench::build_truck_problem(p, options, comm, bench::numbering_from_name(numbering));
     const fv::Geometry& g = p.geometry;
     const double mesh_seconds = setup.seconds();
     say(fmt::format(

@@ -246,8 +246,10 @@ int main(int argc, char** argv) {
   app.add_option("--target-nodes", target_nodes, "choose the size factor for about this many nodes");
   std::string numbering = "rcm";
   app.add_option("--numbering", numbering,
-                 "node numbering: rcm (reverse Cuthill-McKee, as vehaero-flow) or as_given")
-      ->check(CLI::IsMember({"rcm", "as_given"}))
+                 "node numbering: rcm (reverse Cuthill-McKee, as vehaero-flow), as_given (the generator's) "
+                 "or shuffled "
+                 "(random)")
+      ->check(CLI::IsMember({"rcm", "as_given", "shuffled"}))
       ->capture_default_str();
   app.add_option("--steps", steps, "timed time steps per variant")
       ->check(CLI::PositiveNumber)
@@ -300,7 +302,7 @@ int main(int argc, char** argv) {
 
     WallTimer setup;
     bench::TruckProblem p;
-    bench::build_truck_problem(p, options, comm, numbering == "rcm");
+    bench::build_truck_problem(p, options, comm, bench::numbering_from_name(numbering));
     const fv::Geometry& g = p.geometry;
     say(fmt::format(
         "bench_les_step: truck in duct, size {:.4f}, hexahedra: {} nodes, {} edges, {} rank(s), numbering "

@@ -2,7 +2,12 @@
 // The truck-in-duct case the flow benchmarks share (bench_flow_step, bench_les_step): the mesh
 // built, partitioned and distributed for the ranks it runs on, and the seed paper's set-up without
 // gust or motion (25.1 m/s head wind, air, fixed ICCG iterations).
+#include <algorithm>
+#include <numeric>
 #include <optional>
+#include <random>
+#include <string>
+#include <vector>
 
 #include "vehaero/core/parallel.hpp"
 #include "vehaero/flow/incompressible_flow.hpp"
@@ -27,13 +32,29 @@ struct TruckProblem {
   GlobalIndex global_edges = 0;
 };
 
-/// Builds the mesh on every rank, renumbers its nodes by reverse Cuthill–McKee unless
-/// `renumber` is false (as vehaero-flow does by default), and on several ranks partitions
+/// Node numbering of the benchmark mesh: the generator's, reverse Cuthill–McKee (what vehaero-flow
+/// does by default) or a random permutation (a badly numbered mesh file; fixed seed).
+enum class Numbering { as_given, rcm, shuffled };
+
+inline Numbering numbering_from_name(const std::string& name) {
+  if (name == "rcm") return Numbering::rcm;
+  if (name == "shuffled") return Numbering::shuffled;
+  return Numbering::as_given;
+}
+
+/// Builds the mesh on every rank, numbers its nodes as asked, and on several ranks partitions
 /// (PT-Scotch) and distributes it.
 inline void build_truck_problem(TruckProblem& p, const mesh::TruckInDuctOptions& options,
-                                const Communicator& comm, bool renumber = true) {
+                                const Communicator& comm, Numbering numbering = Numbering::rcm) {
   p.truck = mesh::make_truck_in_duct(options);
-  if (renumber) mesh::renumber_nodes(p.truck.mesh, mesh::reverse_cuthill_mckee(p.truck.mesh));
+  if (numbering == Numbering::rcm)
+    mesh::renumber_nodes(p.truck.mesh, mesh::reverse_cuthill_mckee(p.truck.mesh));
+  if (numbering == Numbering::shuffled) {
+    std::vector<Index> order(static_cast<std::size_t>(p.truck.mesh.num_nodes()));
+    std::iota(order.begin(), order.end(), 0);
+    std::shuffle(order.begin(), order.end(), std::mt19937(12345));
+    mesh::renumber_nodes(p.truck.mesh, order);
+  }
   p.dual = mesh::build_dual_geometry(p.truck.mesh);
   p.global_nodes = p.truck.mesh.num_nodes();
   p.global_edges = p.dual.num_edges();
