@@ -404,8 +404,6 @@ int main(int argc, char** argv) {
       //  laplacian, per edge: indices (8), alpha (8), area (24), delta (24), gamma_i,j (16),
       //    u_i,j (48), grad_i,j (144), out_i,j (96) = 368 B per access; compulsory
       //    E (8 + 8 + 24 + 24) + N (8 + 24 + 72 + 48).
-      //  The edge-row loop (fv/edge_loop.hpp) reads edge_rows (4 N) instead of edge_i (4 E); the
-      //  models keep edge_i's 4 E, which is the larger.
       const double E = g.num_edges, N = g.num_nodes, B = g.num_boundary;
       const double conv_access = 160 * E + 84 * B, conv_min = 16 * E + 72 * N + 84 * B;
       const double lap_access = 368 * E, lap_min = 64 * E + 152 * N;

@@ -150,6 +150,6 @@ TEST_CASE("reverse Cuthill-McKee on the truck mesh: the mean edge span falls", "
   mesh::renumber_nodes(m, mesh::reverse_cuthill_mckee(m));
   const double after = mean_span(m);
   CAPTURE(before, after);
-  // Measured here: 695 -> 230; on the 1 M-node mesh 9767 -> 4255 (with 1.5x faster edge kernels).
+  // Measured here: 695 -> 230; on the 1 M-node mesh 9767 -> 4255.
   CHECK(after < 0.5 * before);
 }

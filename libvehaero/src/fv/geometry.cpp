@@ -97,18 +97,6 @@ Geometry make_geometry(const std::vector<Vec3>& points, const mesh::DualGeometry
   }
   Kokkos::deep_copy(g.edge_i, hi);
   Kokkos::deep_copy(g.edge_j, hj);
-  bool grouped = true;
-  for (Index e = 1; e < g.num_edges && grouped; ++e) grouped = hi(e - 1) <= hi(e);
-  if (grouped) {
-    g.edge_rows = IndexArray("edge_rows", g.num_nodes + 1);
-    auto hr = Kokkos::create_mirror_view(g.edge_rows);
-    Index e = 0;
-    for (Index n = 0; n <= g.num_nodes; ++n) {
-      while (e < g.num_edges && hi(e) < n) ++e;
-      hr(n) = e;
-    }
-    Kokkos::deep_copy(g.edge_rows, hr);
-  }
   Kokkos::deep_copy(g.edge_area, ha);
   Kokkos::deep_copy(g.edge_delta, hd);
   Kokkos::deep_copy(g.edge_alpha, hal);

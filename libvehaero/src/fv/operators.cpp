@@ -207,7 +207,7 @@ void convection_impl(const Geometry& g, const ScalarField& edge_flux, const Scal
   scatter_edges<nc>(
       "fv::convection_edges", g, out, KOKKOS_LAMBDA(Index e, Index i, Index j, Real * f) {
         // Face value (1 - beta) (phi_i + phi_j) / 2 + beta phi_upwind as weights of the two ends,
-        // chosen once per edge rather than per component (about 15 % of this kernel's time).
+        // chosen once per edge rather than per component.
         const Real m = edge_flux(e);
         const Real central = (1 - beta) * 0.5, wi = m >= 0 ? central + beta : central,
                    wj = m >= 0 ? central : central + beta;

@@ -56,38 +56,9 @@ KOKKOS_FORCEINLINE_FUNCTION void scatter_add(const View& v, Index n, int c, Real
 /// and the driver adds it to `out(i, :)` and, with the sign of `S`, to `out(j, :)`. `out` is a
 /// rank-1 view (N == 1), a rank-2 view with N columns or a TensorField (N == 9, row-major
 /// components); it is added to, not cleared.
-///
-/// With edges grouped by first node (Geometry::has_edge_rows, the usual case) the loop runs over
-/// nodes i and their edges: i's contributions are summed in registers and added once, so only
-/// the far ends j are scattered. Edge by edge, every edge would read, add and store out(i, :)
-/// again, and consecutive edges of one i would wait on each other's stores: on the 1 M-node
-/// truck mesh that loop took 1.3-1.6x as long (docs/performance.md). The sum at i then runs in a
-/// different order, which changes results only by round-off.
 template <int N, EdgeScatter S = EdgeScatter::antisymmetric, class Out, class Flux>
 void scatter_edges(const char* label, const Geometry& g, const Out& out, const Flux& flux) {
   const IndexArray ei = g.edge_i, ej = g.edge_j;
-  constexpr Real sign_j = S == EdgeScatter::antisymmetric ? -1.0 : 1.0;
-  if (g.has_edge_rows()) {
-    const IndexArray rows = g.edge_rows;
-    Kokkos::parallel_for(
-        label, Kokkos::RangePolicy<ExecSpace>(0, g.num_nodes), KOKKOS_LAMBDA(const Index i) {
-          const Index begin = rows(i), end = rows(i + 1);
-          if (begin == end) return;
-          Real sum[N];
-          for (int c = 0; c < N; ++c) sum[c] = 0;
-          for (Index e = begin; e < end; ++e) {
-            const Index j = ej(e);
-            Real f[N];
-            flux(e, i, j, f);
-            for (int c = 0; c < N; ++c) {
-              sum[c] += f[c];
-              detail::scatter_add(out, j, c, sign_j * f[c]);
-            }
-          }
-          for (int c = 0; c < N; ++c) detail::scatter_add(out, i, c, sum[c]);
-        });
-    return;
-  }
   Kokkos::parallel_for(
       label, Kokkos::RangePolicy<ExecSpace>(0, g.num_edges), KOKKOS_LAMBDA(const Index e) {
         const Index i = ei(e), j = ej(e);
@@ -95,7 +66,7 @@ void scatter_edges(const char* label, const Geometry& g, const Out& out, const F
         flux(e, i, j, f);
         for (int c = 0; c < N; ++c) {
           detail::scatter_add(out, i, c, f[c]);
-          detail::scatter_add(out, j, c, sign_j * f[c]);
+          detail::scatter_add(out, j, c, S == EdgeScatter::antisymmetric ? -f[c] : f[c]);
         }
       });
 }

@@ -47,13 +47,8 @@ struct Geometry {
   Index num_boundary = 0;  ///< boundary entries: (patch, node) pairs over all patches
 
   IndexArray edge_i, edge_j;  ///< edge end nodes, edge_i < edge_j
-  /// When the edges are grouped by their first node (edge_i non-decreasing, as every mesh::
-  /// DualGeometry builds them): the edges of node i as edge_i are [edge_rows(i), edge_rows(i + 1)),
-  /// which lets scatter_edges() sum a node's own contributions in registers; extent 0 otherwise.
-  IndexArray edge_rows;
-  bool has_edge_rows() const { return static_cast<Index>(edge_rows.extent(0)) == num_nodes + 1; }
-  VectorField edge_area;   ///< dual-face area vector, from i to j
-  VectorField edge_delta;  ///< x_j - x_i (across the periodic boundary on a folded mesh)
+  VectorField edge_area;      ///< dual-face area vector, from i to j
+  VectorField edge_delta;     ///< x_j - x_i (across the periodic boundary on a folded mesh)
   /// |A|^2 / (A . d): the coefficient of the compact two-point normal derivative, so that
   /// grad(phi) . A ~ alpha (phi_j - phi_i) + grad(phi) . (A - alpha d) (the second part is the
   /// non-orthogonal correction; it vanishes where A is parallel to d).

@@ -3,8 +3,10 @@
 // edge and scatter back to them; when the two ends of most edges are numbered close together,
 // those values are still in cache from the neighbouring edges. Generators number nodes block by
 // block (and CGNS files arrive in whatever order their writer chose), which leaves far-apart
-// ends; reverse Cuthill–McKee narrows the band of the node adjacency (docs/performance.md:
-// about 1.5x faster convection and diffusion kernels on the 1 M-node truck mesh).
+// ends; reverse Cuthill–McKee narrows the band of the node adjacency. Measured on the 1 M-node
+// truck mesh (docs/performance.md): a random numbering makes the convection kernel 7x and the
+// Laplacian 14x slower, and RCM restores them; on the generator's own block-wise numbering it
+// changes neither measurably.
 #include <vector>
 
 #include "vehaero/mesh/mesh.hpp"
