@@ -155,22 +155,12 @@ double max_over_ranks(const Communicator& comm, double v) {
 
 int main(int argc, char** argv) {
   CLI::App app{"Flow-step benchmark on the truck-in-duct mesh (the seed paper's method)"};
-  double size = 1.0;
-  long long target_nodes = 0;
+  bench::TruckMeshArguments mesh_args;
   int steps = 100, iterations = 200, warmup = 3, kernel_repeats = 50;
   std::string elements = "tetra";
   bool no_solvers = false;
   double courant = 0.5, upwind = 0.05;
-  app.add_option("--size", size, "truck-in-duct size factor (1: about 96 k nodes)")
-      ->check(CLI::PositiveNumber);
-  app.add_option("--target-nodes", target_nodes, "choose the size factor for about this many nodes");
-  std::string numbering = "rcm";
-  app.add_option("--numbering", numbering,
-                 "node numbering: rcm (reverse Cuthill-McKee, as vehaero-flow), as_given (the generator's) "
-                 "or shuffled "
-                 "(random)")
-      ->check(CLI::IsMember({"rcm", "as_given", "shuffled"}))
-      ->capture_default_str();
+  mesh_args.add_to(app);
   app.add_option("--steps", steps, "timed time steps")->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--warmup", warmup, "untimed steps first")
       ->check(CLI::NonNegativeNumber)
@@ -210,19 +200,17 @@ int main(int argc, char** argv) {
     options.elements = elements == "hexa"    ? mesh::TruckMeshElements::hexa
                        : elements == "mixed" ? mesh::TruckMeshElements::mixed
                                              : mesh::TruckMeshElements::tetra;
-    options.spacing.size = size;
-    if (target_nodes > 0)
-      options.spacing.size = mesh::size_for_target_nodes(options, static_cast<Index>(target_nodes));
+    mesh_args.apply_size(options);
 
     WallTimer setup;
     bench::TruckProblem p;
-    bench::build_truck_problem(p, options, comm, bench::numbering_from_name(numbering));
+    bench::build_truck_problem(p, options, comm, bench::numbering_from_name(mesh_args.numbering));
     const fv::Geometry& g = p.geometry;
     const double mesh_seconds = setup.seconds();
     say(fmt::format(
         "bench_flow_step: truck in duct, size {:.4f}, {} elements: {} nodes, {} edges, {} rank(s), "
         "numbering {}; mesh + partition + geometry {:.2f} s\n",
-        options.spacing.size, elements, p.global_nodes, p.global_edges, comm.size(), numbering,
+        options.spacing.size, elements, p.global_nodes, p.global_edges, comm.size(), mesh_args.numbering,
         mesh_seconds));
     say(fmt::format("  owned nodes per rank: max {}, min {}; local edges max {}\n",
                     static_cast<long long>(comm.max(static_cast<long long>(g.num_owned))),

@@ -236,21 +236,12 @@ std::pair<double, double> paired_difference(const std::vector<double>& a, const 
 int main(int argc, char** argv) {
   CLI::App app{
       "LES cost per step on the truck-in-duct mesh (hexahedra): closures, wall model, limited region"};
-  double size = 1.0, courant = 0.5;
-  long long target_nodes = 0;
+  double courant = 0.5;
+  bench::TruckMeshArguments mesh_args;
   int steps = 30, warmup = 5, iterations = 200, closure_repeats = 20;
   double region_length = 5.0, region_side = 1.5, region_above = 1.0;
   std::string variant_list = fmt::format("{}", fmt::join(kAllVariants, ","));
-  app.add_option("--size", size, "truck-in-duct size factor (1: about 96 k nodes)")
-      ->check(CLI::PositiveNumber);
-  app.add_option("--target-nodes", target_nodes, "choose the size factor for about this many nodes");
-  std::string numbering = "rcm";
-  app.add_option("--numbering", numbering,
-                 "node numbering: rcm (reverse Cuthill-McKee, as vehaero-flow), as_given (the generator's) "
-                 "or shuffled "
-                 "(random)")
-      ->check(CLI::IsMember({"rcm", "as_given", "shuffled"}))
-      ->capture_default_str();
+  mesh_args.add_to(app);
   app.add_option("--steps", steps, "timed time steps per variant")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
@@ -296,19 +287,18 @@ int main(int argc, char** argv) {
     mesh::TruckInDuctOptions options;
     options.elements =
         mesh::TruckMeshElements::hexa;  // as measured in docs/performance.md (the tetrahedral mesh runs too)
-    options.spacing.size = size;
-    if (target_nodes > 0)
-      options.spacing.size = mesh::size_for_target_nodes(options, static_cast<Index>(target_nodes));
+    mesh_args.apply_size(options);
 
     WallTimer setup;
     bench::TruckProblem p;
-    bench::build_truck_problem(p, options, comm, bench::numbering_from_name(numbering));
+    bench::build_truck_problem(p, options, comm, bench::numbering_from_name(mesh_args.numbering));
     const fv::Geometry& g = p.geometry;
     say(fmt::format(
         "bench_les_step: truck in duct, size {:.4f}, hexahedra: {} nodes, {} edges, {} rank(s), numbering "
         "{}; "
         "mesh + partition + geometry {:.2f} s\n",
-        options.spacing.size, p.global_nodes, p.global_edges, comm.size(), numbering, setup.seconds()));
+        options.spacing.size, p.global_nodes, p.global_edges, comm.size(), mesh_args.numbering,
+        setup.seconds()));
     say(fmt::format("  load average at start (1, 5, 15 min): {}\n", load_start));
 
     const auto base = bench::truck_headwind_settings(iterations, courant);

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include <CLI/CLI.hpp>
+
 #include "vehaero/core/parallel.hpp"
 #include "vehaero/flow/incompressible_flow.hpp"
 #include "vehaero/fv/geometry.hpp"
@@ -41,6 +43,31 @@ inline Numbering numbering_from_name(const std::string& name) {
   if (name == "shuffled") return Numbering::shuffled;
   return Numbering::as_given;
 }
+
+/// The mesh arguments every truck benchmark takes: --size, --target-nodes, --numbering.
+struct TruckMeshArguments {
+  double size = 1.0;
+  long long target_nodes = 0;
+  std::string numbering = "rcm";
+
+  void add_to(CLI::App& app) {
+    app.add_option("--size", size, "truck-in-duct size factor (1: about 96 k nodes)")
+        ->check(CLI::PositiveNumber);
+    app.add_option("--target-nodes", target_nodes, "choose the size factor for about this many nodes");
+    app.add_option(
+           "--numbering", numbering,
+           "node numbering: rcm (reverse Cuthill-McKee, as vehaero-flow), as_given (the generator's) or "
+           "shuffled (random)")
+        ->check(CLI::IsMember({"rcm", "as_given", "shuffled"}))
+        ->capture_default_str();
+  }
+  /// Sets options.spacing.size from --size or --target-nodes (after the element kind is set).
+  void apply_size(mesh::TruckInDuctOptions& options) const {
+    options.spacing.size = size;
+    if (target_nodes > 0)
+      options.spacing.size = mesh::size_for_target_nodes(options, static_cast<Index>(target_nodes));
+  }
+};
 
 /// Builds the mesh on every rank, numbers its nodes as asked, and on several ranks partitions
 /// (PT-Scotch) and distributes it.
