@@ -54,9 +54,10 @@ FlowSettings channel_settings() {
 }
 
 struct ChannelResult {
-  Real velocity_error = 0;  ///< max over nodes and components, relative to the centreline 1.5 U
-  Real pressure_error = 0;  ///< max over nodes, relative to the pressure drop
-  Real worst_balance = 0;   ///< max over steps of |net outflow| / inflow
+  Real velocity_error = 0;       ///< max over nodes and components, relative to the centreline 1.5 U
+  Real pressure_error = 0;       ///< max over nodes, relative to the pressure drop
+  Real worst_balance = 0;        ///< max over steps of |net outflow| / inflow
+  std::vector<Real> node_error;  ///< per node: max over components, relative to 1.5 U
 };
 
 /// Runs the channel on `t` from `initial` to `end_time` and measures it against the exact solution.
@@ -74,11 +75,15 @@ ChannelResult run_channel(const test::TestMesh& t, const std::function<Vec3(cons
   const auto hu = host(state.velocity);
   const auto hp = host(state.pressure);
   const Real dpdx = -12 * s.density * kNu * kU / (kH * kH);
+  r.node_error.assign(static_cast<std::size_t>(t.geom.num_nodes), 0.0);
   for (Index n = 0; n < t.geom.num_nodes; ++n) {
     const Vec3 x = t.mesh.points[static_cast<std::size_t>(n)];
     const Vec3 ue = poiseuille(x);
-    for (int c = 0; c < 3; ++c)
-      r.velocity_error = std::max(r.velocity_error, std::abs(hu(n, c) - ue[c]) / (1.5 * kU));
+    for (int c = 0; c < 3; ++c) {
+      Real& e = r.node_error[static_cast<std::size_t>(n)];
+      e = std::max(e, std::abs(hu(n, c) - ue[c]) / (1.5 * kU));
+    }
+    r.velocity_error = std::max(r.velocity_error, r.node_error[static_cast<std::size_t>(n)]);
     r.pressure_error = std::max(r.pressure_error, std::abs(hp(n) - dpdx * (x[0] - kL)) / (-dpdx * kL));
   }
   return r;
@@ -129,6 +134,28 @@ TEST_CASE("Poiseuille flow on randomly perturbed hexahedra: the error falls with
   // 4.6e-3 and 5.8e-3 away from the inlet). The mean over the nodes is 1.5e-5. A bound, so that
   // a change that makes it worse shows:
   for (const auto& level : r) CHECK(level.pressure_error < 2e-2);
+}
+
+TEST_CASE("Poiseuille flow on tetrahedra: the known inlet and wall defect, bounded", "[flow][channel]") {
+  // The same channel cut into tetrahedra (H/16, uniform) is much further off than on hexahedra
+  // (docs/validation.md, "Poiseuille"): an inlet layer next to the walls, a first-order core error
+  // and an outlet layer; not resolved. Bounds at the measured values x 1.3, so that a change that
+  // makes it worse (or better: then tighten them) shows.
+  const auto t = make_slab(24, 16, Vec3(kL, kH, 0.25), mesh::BoxElements::tetra, 2);
+  const auto r = run_channel(t, poiseuille, 0.5);
+  CHECK(r.worst_balance < 1e-10);
+  Real inlet = 0, core = 0, outlet = 0;  // x < H/2, H/4 from the ends of [3H/4, L - 3H/4], x > L - H/4
+  for (Index n = 0; n < t.geom.num_nodes; ++n) {
+    const Real x = t.mesh.points[static_cast<std::size_t>(n)][0];
+    const Real e = r.node_error[static_cast<std::size_t>(n)];
+    if (x < 0.5 * kH) inlet = std::max(inlet, e);
+    if (x >= 0.75 * kH && x <= kL - 0.75 * kH) core = std::max(core, e);
+    if (x > kL - 0.25 * kH) outlet = std::max(outlet, e);
+  }
+  CAPTURE(inlet, core, outlet);
+  CHECK(inlet < 1.3 * 3.7e-2);    // measured 3.66e-2
+  CHECK(core < 1.3 * 3.2e-3);     // measured 3.2e-3 (first order: 1.5e-3 at H/32)
+  CHECK(outlet < 1.3 * 1.12e-2);  // measured 1.12e-2
 }
 
 namespace {
