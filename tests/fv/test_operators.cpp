@@ -296,4 +296,3 @@ TEST_CASE("Kokkos gradients match the serial reference operators of the mesh mod
     for (int d = 0; d < 3; ++d) err = std::max(err, std::abs(h(n, d) - ls[static_cast<std::size_t>(n)][d]));
   CHECK(err < 1e-11);
 }
-
