@@ -5,7 +5,7 @@
 // block (and CGNS files arrive in whatever order their writer chose), which leaves far-apart
 // ends; reverse Cuthill–McKee narrows the band of the node adjacency. Measured on the 1 M-node
 // truck mesh (docs/performance.md): a random numbering makes the convection kernel 7x and the
-// Laplacian 14x slower, and RCM restores them; on the generator's own block-wise numbering it
+// Laplacian 14-18x slower, and RCM restores them; on the generator's own block-wise numbering it
 // changes neither measurably.
 #include <vector>
 
