@@ -206,12 +206,10 @@ void convection_impl(const Geometry& g, const ScalarField& edge_flux, const Scal
   Kokkos::deep_copy(out, 0.0);
   scatter_edges<nc>(
       "fv::convection_edges", g, out, KOKKOS_LAMBDA(Index e, Index i, Index j, Real * f) {
-        // Face value (1 - beta) (phi_i + phi_j) / 2 + beta phi_upwind as weights of the two ends,
-        // chosen once per edge rather than per component.
         const Real m = edge_flux(e);
-        const Real central = (1 - beta) * 0.5, wi = m >= 0 ? central + beta : central,
-                   wj = m >= 0 ? central : central + beta;
-        for (int c = 0; c < nc; ++c) f[c] = m * (wi * comp(phi, i, c) + wj * comp(phi, j, c));
+        Real face[nc];
+        detail::central_upwind_faces<nc>(phi, i, j, m, beta, face);
+        for (int c = 0; c < nc; ++c) f[c] = m * face[c];
       });
   scatter_boundary<nc>(
       "fv::convection_boundary", g, 0, g.num_boundary, out, KOKKOS_LAMBDA(Index b, Index n, Real * f) {

@@ -125,7 +125,7 @@ void limiter_impl(const Geometry& g, const In& phi, const Grad& grad, Real K, Re
 }
 
 /// `Limited`: some edges carry a region weight (otherwise the weight array is not read and every
-/// edge gets fv::convection's central + upwind face value, in the same arithmetic).
+/// edge gets fv::convection's central + upwind face value, detail::central_upwind_faces).
 template <bool Limited, class In, class Grad, class Psi, class Out>
 void convection_kernel(const Geometry& g, const ScalarField& edge_flux, const ScalarField& boundary_flux,
                        const In& phi, const Grad& grad, const Psi& psi, const ScalarField& weight, Real beta,
@@ -136,21 +136,20 @@ void convection_kernel(const Geometry& g, const ScalarField& edge_flux, const Sc
   scatter_edges<nc>(
       "fv::convection_limited_edges", g, out, KOKKOS_LAMBDA(Index e, Index i, Index j, Real * f) {
         const Real m = edge_flux(e);
-        const bool from_i = m >= 0;
-        const Real central = (1 - beta) * 0.5, wi = from_i ? central + beta : central,
-                   wj = from_i ? central : central + beta;
-        for (int c = 0; c < nc; ++c) f[c] = m * (wi * comp(phi, i, c) + wj * comp(phi, j, c));
+        Real face[nc];
+        detail::central_upwind_faces<nc>(phi, i, j, m, beta, face);
+        for (int c = 0; c < nc; ++c) f[c] = m * face[c];
         if constexpr (Limited) {
           const Real w = weight(e);
           if (w == 0) return;
+          const bool from_i = m >= 0;
           const Index up = from_i ? i : j, other = from_i ? j : i;
           const Real s = from_i ? 1 : -1;  // d = x_other - x_up
           const Real dx = s * delta(e, 0), dy = s * delta(e, 1), dz = s * delta(e, 2);
           for (int c = 0; c < nc; ++c) {
-            const Real face = wi * comp(phi, i, c) + wj * comp(phi, j, c);
             const Real limited =
                 comp(phi, up, c) + comp(psi, up, c) * increment(phi, grad, up, other, c, dx, dy, dz, kappa);
-            f[c] = m * (w * limited + (1 - w) * face);
+            f[c] = m * (w * limited + (1 - w) * face[c]);
           }
         }
       });
