@@ -2,8 +2,11 @@
 // identities on hexahedral, tetrahedral and prismatic boxes, with and without perturbation.
 #include <catch2/catch_test_macros.hpp>
 #include <catch2/generators/catch_generators.hpp>
+#include <catch2/matchers/catch_matchers_string.hpp>
 #include <cmath>
+#include <utility>
 
+#include "error_message.hpp"
 #include "fv_test_meshes.hpp"
 #include "vehaero/core/error.hpp"
 #include "vehaero/fv/edge_loop.hpp"
@@ -253,12 +256,87 @@ TEST_CASE("convection: conservation, central exactness and the upwind blend", "[
   CHECK(vec < 1e-14);
 }
 
+namespace {
+
+/// The edge-loop driver against a plain edge-by-edge sum on the host: `out` is first filled with
+/// `prefill` (a result to be overwritten, or one to be added to), flux(e, i, j, c) is the flux of
+/// component c. Returns the largest difference relative to the largest value.
+template <int N, fv::EdgeScatter S, class Out>
+Real driver_defect(const fv::Geometry& g, const Out& out, fv::EdgeOutput mode, Real prefill) {
+  Kokkos::deep_copy(out, prefill);
+  const fv::VectorField delta = g.edge_delta;
+  // A flux that differs per edge, per end and per component, so that a wrong node, sign or
+  // component shows.
+  auto flux_of = [](Index e, Index i, Index j, int c, Real dx) {
+    return (1 + c) * dx + 1e-3 * e - 2e-3 * i + 3e-4 * j * (c + 1);
+  };
+  fv::scatter_edges<N, S>(
+      "test::driver", g, out, mode, KOKKOS_LAMBDA(Index e, Index i, Index j, Real * f) {
+        for (int c = 0; c < N; ++c) f[c] = flux_of(e, i, j, c, delta(e, c % 3));
+      });
+  const auto hi = host(g.edge_i), hj = host(g.edge_j);
+  const auto hd = host(g.edge_delta);
+  std::vector<Real> expected(static_cast<std::size_t>(g.num_nodes) * N,
+                             mode == fv::EdgeOutput::add ? prefill : 0.0);
+  for (Index e = 0; e < g.num_edges; ++e)
+    for (int c = 0; c < N; ++c) {
+      const Real f = flux_of(e, hi(e), hj(e), c, hd(e, c % 3));
+      expected[static_cast<std::size_t>(hi(e)) * N + c] += f;
+      expected[static_cast<std::size_t>(hj(e)) * N + c] += S == fv::EdgeScatter::antisymmetric ? -f : f;
+    }
+  const auto h = host(out);
+  Real defect = 0, scale = 0;
+  for (Index n = 0; n < g.num_nodes; ++n)
+    for (int c = 0; c < N; ++c) {
+      Real got = 0;
+      if constexpr (Out::rank == 1)
+        got = h(n);
+      else if constexpr (Out::rank == 2)
+        got = h(n, c);
+      else
+        got = h(n, c / 3, c % 3);
+      const Real want = expected[static_cast<std::size_t>(n) * N + c];
+      defect = std::max(defect, std::abs(got - want));
+      scale = std::max(scale, std::abs(want));
+    }
+  return defect / scale;
+}
+
+}  // namespace
+
+TEST_CASE("edge-loop driver: every edge's flux on both ends, overwriting or adding", "[fv][edge_loop]") {
+  // Perturbed tetrahedra: rows of different lengths, and nodes whose own row is empty (the last
+  // node) but that receive fluxes from other rows.
+  const auto t = make_test_box(mesh::BoxElements::tetra, 5, 0.2);
+  const fv::Geometry& g = t.geom;
+  auto scalar = fv::make_scalar("s", g.num_nodes);
+  auto vector = fv::make_vector("v", g.num_nodes);
+  auto tensor = fv::make_tensor("t", g.num_nodes);
+  using fv::EdgeOutput;
+  using fv::EdgeScatter;
+  // Overwrite: what the field held before (here 1e6, far larger than any sum) must be gone.
+  CHECK(driver_defect<1, EdgeScatter::antisymmetric>(g, scalar, EdgeOutput::overwrite, 1e6) < 1e-14);
+  CHECK(driver_defect<3, EdgeScatter::antisymmetric>(g, vector, EdgeOutput::overwrite, 1e6) < 1e-14);
+  CHECK(driver_defect<9, EdgeScatter::symmetric>(g, tensor, EdgeOutput::overwrite, -1e6) < 1e-14);
+  CHECK(driver_defect<3, EdgeScatter::symmetric>(g, vector, EdgeOutput::overwrite, 1e6) < 1e-14);
+  // Add: the sums land on top of what was there.
+  CHECK(driver_defect<1, EdgeScatter::symmetric>(g, scalar, EdgeOutput::add, 0.5) < 1e-14);
+  CHECK(driver_defect<3, EdgeScatter::antisymmetric>(g, vector, EdgeOutput::add, -2.0) < 1e-14);
+  CHECK(driver_defect<9, EdgeScatter::antisymmetric>(g, tensor, EdgeOutput::add, 3.0) < 1e-14);
+}
+
 TEST_CASE("make_geometry rejects inconsistent input with a message", "[fv][geometry]") {
   auto t = make_test_box(mesh::BoxElements::hexa, 2, 0.0);
   auto dual = mesh::build_dual_geometry(t.mesh);
   auto points = t.mesh.points;
   points.pop_back();
   CHECK_THROWS_AS(fv::make_geometry(points, dual), vehaero::Error);
+  auto unsorted = dual;  // the edge loops need the edges grouped by their first node
+  std::swap(unsorted.edges.front(), unsorted.edges.back());
+  std::swap(unsorted.edge_area.front(), unsorted.edge_area.back());
+  if (!unsorted.edge_moment.empty()) std::swap(unsorted.edge_moment.front(), unsorted.edge_moment.back());
+  CHECK_THAT(test::error_of([&] { fv::make_geometry(t.mesh.points, unsorted); }),
+             Catch::Matchers::ContainsSubstring("must be sorted by their first node"));
   dual.edge_area[0] = -dual.edge_area[0];
   CHECK_THROWS_AS(fv::make_geometry(t.mesh.points, dual), vehaero::Error);
   CHECK_THROWS_AS(t.geom.patch_index("inlet"), vehaero::Error);

@@ -65,8 +65,10 @@ Geometry make_geometry(const std::vector<Vec3>& points, const mesh::DualGeometry
   g.edge_alpha = make_scalar("edge_alpha", g.num_edges);
   g.volume = make_scalar("volume", g.num_nodes);
   g.coords = make_vector("coords", g.num_nodes);
+  g.edge_row = IndexArray("edge_row", g.num_nodes + 1);
   auto hi = Kokkos::create_mirror_view(g.edge_i);
   auto hj = Kokkos::create_mirror_view(g.edge_j);
+  auto hrow = Kokkos::create_mirror_view(g.edge_row);
   auto ha = Kokkos::create_mirror_view(g.edge_area);
   auto hd = Kokkos::create_mirror_view(g.edge_delta);
   auto hal = Kokkos::create_mirror_view(g.edge_alpha);
@@ -83,6 +85,12 @@ Geometry make_geometry(const std::vector<Vec3>& points, const mesh::DualGeometry
     const Vec3& a = dual.edge_area[static_cast<std::size_t>(e)];
     require(ed[0] >= 0 && ed[0] < ed[1] && ed[1] < g.num_nodes,
             "make_geometry: edge {} = ({}, {}) is not i < j < {}", e, ed[0], ed[1], g.num_nodes);
+    const Index previous_first = e == 0 ? 0 : dual.edges[static_cast<std::size_t>(e) - 1][0];
+    require(previous_first <= ed[0],
+            "make_geometry: edge {} = ({}, {}) follows an edge of node {}: the edges must be sorted by their "
+            "first node",
+            e, ed[0], ed[1], previous_first);
+    ++hrow(ed[0] + 1);
     const Vec3& d = edge_delta[static_cast<std::size_t>(e)];
     const Real ad = a.dot(d);
     require(ad > 0, "make_geometry: edge {} ({}, {}) has a dual face turned against it (A . d = {})", e,
@@ -95,8 +103,10 @@ Geometry make_geometry(const std::vector<Vec3>& points, const mesh::DualGeometry
     }
     hal(e) = a.squaredNorm() / ad;
   }
+  for (Index n = 0; n < g.num_nodes; ++n) hrow(n + 1) += hrow(n);
   Kokkos::deep_copy(g.edge_i, hi);
   Kokkos::deep_copy(g.edge_j, hj);
+  Kokkos::deep_copy(g.edge_row, hrow);
   Kokkos::deep_copy(g.edge_area, ha);
   Kokkos::deep_copy(g.edge_delta, hd);
   Kokkos::deep_copy(g.edge_alpha, hal);

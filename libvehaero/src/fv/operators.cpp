@@ -20,10 +20,10 @@ constexpr int components() {
 template <class In, class Out>
 void green_gauss_impl(const Geometry& g, const In& phi, const Out& grad) {
   constexpr int nc = components<In>();
-  Kokkos::deep_copy(grad, 0.0);
   const VectorField area = g.edge_area, barea = g.boundary_area;
   scatter_edges<3 * nc>(
-      "fv::green_gauss_edges", g, grad, KOKKOS_LAMBDA(Index e, Index i, Index j, Real * f) {
+      "fv::green_gauss_edges", g, grad, EdgeOutput::overwrite,
+      KOKKOS_LAMBDA(Index e, Index i, Index j, Real * f) {
         for (int c = 0; c < nc; ++c) {
           const Real face = 0.5 * (comp(phi, i, c) + comp(phi, j, c));
           for (int d = 0; d < 3; ++d) f[3 * c + d] = face * area(e, d);
@@ -45,11 +45,11 @@ void green_gauss_impl(const Geometry& g, const In& phi, const Out& grad) {
 template <class In, class Out>
 void least_squares_impl(const Geometry& g, const In& phi, const Out& grad) {
   constexpr int nc = components<In>();
-  Kokkos::deep_copy(grad, 0.0);
   const VectorField delta = g.edge_delta;
   // Right-hand side sum_j w d (phi_j - phi_i); identical seen from i and from j.
   scatter_edges<3 * nc, EdgeScatter::symmetric>(
-      "fv::least_squares_rhs", g, grad, KOKKOS_LAMBDA(Index e, Index i, Index j, Real * f) {
+      "fv::least_squares_rhs", g, grad, EdgeOutput::overwrite,
+      KOKKOS_LAMBDA(Index e, Index i, Index j, Real * f) {
         const Real dx = delta(e, 0), dy = delta(e, 1), dz = delta(e, 2);
         const Real w = 1.0 / (dx * dx + dy * dy + dz * dz);
         for (int c = 0; c < nc; ++c) {
@@ -156,13 +156,12 @@ template <bool Moments, class In, class Grad, class Out>
 void laplacian_kernel(const Geometry& g, const ScalarField& gamma, const In& phi, const Grad& grad,
                       const Out& out) {
   constexpr int nc = components<In>();
-  Kokkos::deep_copy(out, 0.0);
   const VectorField area = g.edge_area, delta = g.edge_delta;
   const ScalarField alpha = g.edge_alpha;
   const SymTensorField moment = g.edge_moment;
   const HessianScratch hess = g.hessian_scratch;
   scatter_edges<nc>(
-      "fv::laplacian", g, out, KOKKOS_LAMBDA(Index e, Index i, Index j, Real * f) {
+      "fv::laplacian", g, out, EdgeOutput::overwrite, KOKKOS_LAMBDA(Index e, Index i, Index j, Real * f) {
         const Real gf = 0.5 * (gamma(i) + gamma(j));
         const Real al = alpha(e);
         // Non-orthogonal part of the area vector: k = A - alpha d.
@@ -203,13 +202,10 @@ void convection_impl(const Geometry& g, const ScalarField& edge_flux, const Scal
                      const In& phi, Real beta, const Out& out) {
   constexpr int nc = components<In>();
   require(beta >= 0 && beta <= 1, "convection: the upwind fraction {} is outside [0, 1]", beta);
-  Kokkos::deep_copy(out, 0.0);
   scatter_edges<nc>(
-      "fv::convection_edges", g, out, KOKKOS_LAMBDA(Index e, Index i, Index j, Real * f) {
-        const Real m = edge_flux(e);
-        Real face[nc];
-        detail::central_upwind_faces<nc>(phi, i, j, m, beta, face);
-        for (int c = 0; c < nc; ++c) f[c] = m * face[c];
+      "fv::convection_edges", g, out, EdgeOutput::overwrite,
+      KOKKOS_LAMBDA(Index e, Index i, Index j, Real * f) {
+        detail::central_upwind_flux<nc>(phi, i, j, edge_flux(e), beta, f);
       });
   scatter_boundary<nc>(
       "fv::convection_boundary", g, 0, g.num_boundary, out, KOKKOS_LAMBDA(Index b, Index n, Real * f) {
@@ -234,9 +230,8 @@ void least_squares_gradient(const Geometry& g, const VectorField& u, const Tenso
 
 void divergence(const Geometry& g, const ScalarField& edge_flux, const ScalarField& boundary_flux,
                 const ScalarField& div) {
-  Kokkos::deep_copy(div, 0.0);
   scatter_edges<1>(
-      "fv::divergence_edges", g, div,
+      "fv::divergence_edges", g, div, EdgeOutput::overwrite,
       KOKKOS_LAMBDA(Index e, Index, Index, Real * f) { f[0] = edge_flux(e); });
   scatter_boundary<1>(
       "fv::divergence_boundary", g, 0, g.num_boundary, div,

@@ -125,20 +125,18 @@ void limiter_impl(const Geometry& g, const In& phi, const Grad& grad, Real K, Re
 }
 
 /// `Limited`: some edges carry a region weight (otherwise the weight array is not read and every
-/// edge gets fv::convection's central + upwind face value, detail::central_upwind_faces).
+/// edge gets fv::convection's central + upwind flux, detail::central_upwind_flux).
 template <bool Limited, class In, class Grad, class Psi, class Out>
 void convection_kernel(const Geometry& g, const ScalarField& edge_flux, const ScalarField& boundary_flux,
                        const In& phi, const Grad& grad, const Psi& psi, const ScalarField& weight, Real beta,
                        Real kappa, const Out& out) {
   constexpr int nc = components<In>();
-  Kokkos::deep_copy(out, 0.0);
   const VectorField delta = g.edge_delta;
   scatter_edges<nc>(
-      "fv::convection_limited_edges", g, out, KOKKOS_LAMBDA(Index e, Index i, Index j, Real * f) {
+      "fv::convection_limited_edges", g, out, EdgeOutput::overwrite,
+      KOKKOS_LAMBDA(Index e, Index i, Index j, Real * f) {
         const Real m = edge_flux(e);
-        Real face[nc];
-        detail::central_upwind_faces<nc>(phi, i, j, m, beta, face);
-        for (int c = 0; c < nc; ++c) f[c] = m * face[c];
+        detail::central_upwind_flux<nc>(phi, i, j, m, beta, f);
         if constexpr (Limited) {
           const Real w = weight(e);
           if (w == 0) return;
@@ -149,7 +147,7 @@ void convection_kernel(const Geometry& g, const ScalarField& edge_flux, const Sc
           for (int c = 0; c < nc; ++c) {
             const Real limited =
                 comp(phi, up, c) + comp(psi, up, c) * increment(phi, grad, up, other, c, dx, dy, dz, kappa);
-            f[c] = m * (w * limited + (1 - w) * face[c]);
+            f[c] = w * m * limited + (1 - w) * f[c];
           }
         }
       });

@@ -3,12 +3,19 @@
 // lambda that computes the flux of one edge (or one boundary entry); the driver owns the parallel
 // policy and the scatter of that flux onto the two end nodes.
 //
-// Scatter by atomics rather than by edge colouring: atomics keep the edges in their sorted,
-// cache-friendly order (colouring scatters each colour over the whole node array), need no
-// colouring pass that would have to be redone whenever the mesh is re-partitioned or adapted,
-// and on GPUs atomic adds to doubles are fast. On a single-threaded execution space
-// (Kokkos::Serial) there is no race, so the driver uses plain adds there: a compare-and-swap
-// loop per double would otherwise cost more than the flux itself.
+// On a multi-threaded or GPU execution space: every edge in parallel, scattered by atomics rather
+// than by edge colouring: atomics keep the edges in their sorted, cache-friendly order (colouring
+// scatters each colour over the whole node array), need no colouring pass that would have to be
+// redone whenever the mesh is re-partitioned or adapted, and on GPUs atomic adds to doubles are
+// fast.
+//
+// On a single-threaded space (Kokkos::Serial) there is no race, and the driver runs the edges node
+// by node (rows of Geometry::edge_row), from the last node down: the flux into a row's own node is
+// summed in registers and stored once, and a result that is to be overwritten needs no clearing
+// pass, because in descending order a node's row comes before every row that adds to it (all of
+// those have a smaller first node). Measured on the 1 M-node truck (docs/performance.md, session 5):
+// the convection operator 35 -> 25 ms against edge by edge with plain adds, of which the clearing
+// pass was 3 ms.
 #include <Kokkos_Core.hpp>
 #include <type_traits>
 
@@ -19,6 +26,9 @@ namespace vehaero::fv {
 /// How an edge flux F lands on the end nodes: antisymmetric (+F on i, -F on j; every
 /// conservative flux) or symmetric (+F on both; sums such as the least-squares right-hand side).
 enum class EdgeScatter { antisymmetric, symmetric };
+
+/// Whether an edge loop adds its sums to `out` or replaces what `out` holds with them.
+enum class EdgeOutput { add, overwrite };
 
 namespace detail {
 
@@ -52,23 +62,74 @@ KOKKOS_FORCEINLINE_FUNCTION void scatter_add(const View& v, Index n, int c, Real
 
 }  // namespace detail
 
+namespace detail {
+
+/// The single-threaded driver: rows from the last node down (see the file comment).
+template <int N, EdgeScatter S, bool Overwrite, class Out, class Flux>
+void scatter_rows_descending(const char* label, const Geometry& g, const Out& out, const Flux& flux) {
+  const IndexArray row = g.edge_row, ej = g.edge_j;
+  const Index num_nodes = g.num_nodes;
+  // One "parallel" iteration that holds the whole ordered loop: the order is the algorithm, and
+  // the Kokkos profiling hooks still see the kernel under its label.
+  Kokkos::parallel_for(
+      label, Kokkos::RangePolicy<ExecSpace>(0, 1), KOKKOS_LAMBDA(const Index) {
+        for (Index i = num_nodes - 1; i >= 0; --i) {
+          Real sum[N] = {};
+          for (Index e = row(i); e < row(i + 1); ++e) {
+            const Index j = ej(e);
+            Real f[N];
+            flux(e, i, j, f);
+            for (int c = 0; c < N; ++c) {
+              sum[c] += f[c];
+              at(out, j, c) += S == EdgeScatter::antisymmetric ? -f[c] : f[c];
+            }
+          }
+          for (int c = 0; c < N; ++c) {
+            if constexpr (Overwrite)
+              at(out, i, c) = sum[c];
+            else
+              at(out, i, c) += sum[c];
+          }
+        }
+      });
+}
+
+}  // namespace detail
+
 /// Runs `flux(e, i, j, F)` for every edge; the lambda fills `Real F[N]` (the flux from i to j)
 /// and the driver adds it to `out(i, :)` and, with the sign of `S`, to `out(j, :)`. `out` is a
 /// rank-1 view (N == 1), a rank-2 view with N columns or a TensorField (N == 9, row-major
-/// components); it is added to, not cleared.
+/// components). With EdgeOutput::add the sums are added to what `out` holds; with
+/// EdgeOutput::overwrite they replace it (every node, also one without edges, which gets 0).
+/// The order in which one node's contributions are summed is the driver's (round-off may differ
+/// between execution spaces); the lambda must not read `out`.
+template <int N, EdgeScatter S = EdgeScatter::antisymmetric, class Out, class Flux>
+void scatter_edges(const char* label, const Geometry& g, const Out& out, EdgeOutput mode, const Flux& flux) {
+  if constexpr (detail::RunsSingleThreaded<ExecSpace>::value) {
+    if (mode == EdgeOutput::overwrite)
+      detail::scatter_rows_descending<N, S, true>(label, g, out, flux);
+    else
+      detail::scatter_rows_descending<N, S, false>(label, g, out, flux);
+  } else {
+    if (mode == EdgeOutput::overwrite) Kokkos::deep_copy(out, 0.0);
+    const IndexArray ei = g.edge_i, ej = g.edge_j;
+    Kokkos::parallel_for(
+        label, Kokkos::RangePolicy<ExecSpace>(0, g.num_edges), KOKKOS_LAMBDA(const Index e) {
+          const Index i = ei(e), j = ej(e);
+          Real f[N];
+          flux(e, i, j, f);
+          for (int c = 0; c < N; ++c) {
+            Kokkos::atomic_add(&detail::at(out, i, c), f[c]);
+            Kokkos::atomic_add(&detail::at(out, j, c), S == EdgeScatter::antisymmetric ? -f[c] : f[c]);
+          }
+        });
+  }
+}
+
+/// The same, adding to `out` (EdgeOutput::add).
 template <int N, EdgeScatter S = EdgeScatter::antisymmetric, class Out, class Flux>
 void scatter_edges(const char* label, const Geometry& g, const Out& out, const Flux& flux) {
-  const IndexArray ei = g.edge_i, ej = g.edge_j;
-  Kokkos::parallel_for(
-      label, Kokkos::RangePolicy<ExecSpace>(0, g.num_edges), KOKKOS_LAMBDA(const Index e) {
-        const Index i = ei(e), j = ej(e);
-        Real f[N];
-        flux(e, i, j, f);
-        for (int c = 0; c < N; ++c) {
-          detail::scatter_add(out, i, c, f[c]);
-          detail::scatter_add(out, j, c, S == EdgeScatter::antisymmetric ? -f[c] : f[c]);
-        }
-      });
+  scatter_edges<N, S>(label, g, out, EdgeOutput::add, flux);
 }
 
 /// Runs `flux(b, n, F)` for the boundary entries [begin, end) (one patch, or all of them) and

@@ -46,9 +46,12 @@ struct Geometry {
   Index num_edges = 0;
   Index num_boundary = 0;  ///< boundary entries: (patch, node) pairs over all patches
 
-  IndexArray edge_i, edge_j;  ///< edge end nodes, edge_i < edge_j
-  VectorField edge_area;      ///< dual-face area vector, from i to j
-  VectorField edge_delta;     ///< x_j - x_i (across the periodic boundary on a folded mesh)
+  IndexArray edge_i, edge_j;  ///< edge end nodes, edge_i < edge_j, sorted by edge_i
+  /// Row offsets: the edges whose first node is n are [edge_row(n), edge_row(n + 1)); num_nodes + 1
+  /// entries (what lets the edge loops run node by node, see edge_loop.hpp).
+  IndexArray edge_row;
+  VectorField edge_area;   ///< dual-face area vector, from i to j
+  VectorField edge_delta;  ///< x_j - x_i (across the periodic boundary on a folded mesh)
   /// |A|^2 / (A . d): the coefficient of the compact two-point normal derivative, so that
   /// grad(phi) . A ~ alpha (phi_j - phi_i) + grad(phi) . (A - alpha d) (the second part is the
   /// non-orthogonal correction; it vanishes where A is parallel to d).
@@ -87,7 +90,8 @@ struct Geometry {
 /// Copies the dual geometry and node coordinates to the execution space and derives the edge
 /// vectors, the compact-gradient coefficients and the least-squares matrices. Call again when the
 /// nodes move (the cost is one pass over edges and nodes). Throws vehaero::Error if an edge has
-/// A . d <= 0 (a dual face turned against its edge) or a node's least-squares matrix is singular.
+/// A . d <= 0 (a dual face turned against its edge), if the edges are not sorted by their first
+/// node (mesh::build_dual_geometry sorts them by (i, j)) or a node's least-squares matrix is singular.
 /// `num_owned`: nodes [0, num_owned) are owned (a DistributedMesh's num_owned); -1 = all nodes
 /// (one rank). Least-squares matrices are required to be regular at owned nodes only.
 /// The dual-face moments are copied when `dual.edge_moment` has one entry per edge; otherwise
