@@ -82,22 +82,17 @@ void least_squares_impl(const Geometry& g, const In& phi, const Out& grad) {
 /// the call. Complete at owned nodes when the ghosts' gradients are current; ghosts need a halo.
 template <int nc, class Grad>
 void symmetric_hessians(const Geometry& g, const Grad& grad, const HessianScratch& hess) {
-  Kokkos::deep_copy(hess, 0.0);
   const VectorField delta = g.edge_delta;
-  const IndexArray ei = g.edge_i, ej = g.edge_j;
-  // Right-hand sides sum_j w d (grad_j - grad_i)^T, the same seen from both ends.
-  Kokkos::parallel_for(
-      "fv::hessian_rhs", Kokkos::RangePolicy<ExecSpace>(0, g.num_edges), KOKKOS_LAMBDA(const Index e) {
-        const Index i = ei(e), j = ej(e);
+  // Right-hand sides sum_j w d (grad_j - grad_i)^T, the same seen from both ends (slots 0 .. 9 nc;
+  // the others are not read).
+  scatter_edges<9 * nc, EdgeScatter::symmetric>(
+      "fv::hessian_rhs", g, hess, EdgeOutput::overwrite, KOKKOS_LAMBDA(Index e, Index i, Index j, Real * f) {
         const Real d[3] = {delta(e, 0), delta(e, 1), delta(e, 2)};
         const Real w = 1.0 / (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
         for (int c = 0; c < nc; ++c)
           for (int a = 0; a < 3; ++a) {
             const Real dg = w * (detail::at(grad, j, 3 * c + a) - detail::at(grad, i, 3 * c + a));
-            for (int k = 0; k < 3; ++k) {
-              detail::scatter_add(hess, i, 9 * c + 3 * a + k, dg * d[k]);
-              detail::scatter_add(hess, j, 9 * c + 3 * a + k, dg * d[k]);
-            }
+            for (int k = 0; k < 3; ++k) f[9 * c + 3 * a + k] = dg * d[k];
           }
       });
   const SymTensorField inv = g.ls_inverse;

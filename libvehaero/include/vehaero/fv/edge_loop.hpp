@@ -98,7 +98,8 @@ void scatter_rows_descending(const char* label, const Geometry& g, const Out& ou
 
 /// Runs `flux(e, i, j, F)` for every edge; the lambda fills `Real F[N]` (the flux from i to j)
 /// and the driver adds it to `out(i, :)` and, with the sign of `S`, to `out(j, :)`. `out` is a
-/// rank-1 view (N == 1), a rank-2 view with N columns or a TensorField (N == 9, row-major
+/// rank-1 view (N == 1), a rank-2 view with at least N columns (the first N are written) or a
+/// TensorField (N == 9, row-major
 /// components). With EdgeOutput::add the sums are added to what `out` holds; with
 /// EdgeOutput::overwrite they replace it (every node, also one without edges, which gets 0).
 /// The order in which one node's contributions are summed is the driver's (round-off may differ
