@@ -761,7 +761,7 @@ int run(const Case& c, const std::string& restart, const Communicator& comm) {
                             const std::vector<std::string>& columns, const std::vector<std::string>& notes) {
     std::vector<std::vector<double>> rows;
     if (restarted) rows = earlier_rows(path, columns, state.step);
-    w.emplace(path, columns, notes);
+    w.emplace(path, columns, notes, io::CsvWriter::round_trip);
     for (const auto& r : rows) w->write_row(r);
     if (restarted)
       fmt::print("  {}: continues {} earlier row{}\n", path, rows.size(), rows.size() == 1 ? "" : "s");

@@ -386,15 +386,18 @@ int main(int argc, char** argv) {
       const auto stream = bench::stream_triad();
       // Bytes-moved models (8-byte Real, 4-byte Index), E edges, N nodes, B boundary entries:
       //  convection, per edge: edge_i, edge_j (8), mdot (8), u_i and u_j (48), out_i and out_j
-      //    read + written (96) = 160 B "per access" (every gathered value counted each time);
-      //    the compulsory traffic (each array once) is E (8 + 8) + N (24 + 48), plus per
-      //    boundary entry node (4) + mdot_b (8) + u (24) + out (48) in both models.
+      //    read + written (96) = 160 B "per access" (every gathered value counted each time),
+      //    plus per boundary entry node (4) + mdot_b (8) + u (24) + out (48);
+      //  the compulsory traffic: every array the operator must read, read once, and its result
+      //    written once (counted once, as STREAM counts the triad's store): E (8 + 8) + N (24 + 24)
+      //    + B (4 + 8). (Up to session 4 the result was counted read and written, N (24 + 48), and
+      //    the boundary entries' u and out again: that model gives 18 % more on the 1 M mesh.)
       //  laplacian, per edge: indices (8), alpha (8), area (24), delta (24), gamma_i,j (16),
       //    u_i,j (48), grad_i,j (144), out_i,j (96) = 368 B per access; compulsory
-      //    E (8 + 8 + 24 + 24) + N (8 + 24 + 72 + 48).
+      //    E (8 + 8 + 24 + 24) + N (8 + 24 + 72 + 24) (up to session 4: out counted 48).
       const double E = g.num_edges, N = g.num_nodes, B = g.num_boundary;
-      const double conv_access = 160 * E + 84 * B, conv_min = 16 * E + 72 * N + 84 * B;
-      const double lap_access = 368 * E, lap_min = 64 * E + 152 * N;
+      const double conv_access = 160 * E + 84 * B, conv_min = 16 * E + 48 * N + 12 * B;
+      const double lap_access = 368 * E, lap_min = 64 * E + 128 * N;
       const double sum_stream = comm.sum(stream.triad_bytes_per_second);
       say(fmt::format("\nedge-kernel bandwidth (median of {} calls; sums over ranks; GB/s = 1e9 B/s)\n",
                       kernel_repeats));

@@ -1,7 +1,10 @@
 #include <catch2/catch_test_macros.hpp>
 #include <catch2/matchers/catch_matchers_string.hpp>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <string>
+#include <vector>
 
 #include "test_support.hpp"
 #include "vehaero/core/error.hpp"
@@ -32,6 +35,33 @@ TEST_CASE("CSV time series round trip, file appears only when closed", "[io][csv
   CHECK(table.column("Y") == 1);
   CHECK(std::abs(table.rows[1][1] - 1.0 / 3.0) < 1e-10);  // 10 significant digits kept
   CHECK(table.rows[1][2] == -2.5e-7);
+}
+
+TEST_CASE("CSV written round-trip exact reads back the same doubles", "[io][csv]") {
+  // The value that made a restarted run's probe history differ from the uninterrupted one in its
+  // 10th printed digit: -0.025255127275000... sits on a rounding boundary of 10 digits.
+  const std::vector<double> values = {
+      -0.02525512727500051,    1.0 / 3.0, 5.2287581699346255, 160.0, -2.5e-7, 6.02214076e23,
+      std::nextafter(1.0, 2.0)};
+  auto dir = vehaero::test::scratch_dir("csv_round_trip");
+  const std::string exact = (dir / "exact.csv").string(), rounded = (dir / "rounded.csv").string();
+  std::vector<std::string> columns;
+  for (std::size_t k = 0; k < values.size(); ++k) columns.push_back("c" + std::to_string(k));
+  {
+    vehaero::io::CsvWriter w(exact, columns, {}, vehaero::io::CsvWriter::round_trip);
+    w.write_row(values);
+    w.close();
+    vehaero::io::CsvWriter r(rounded, columns);
+    r.write_row(values);
+    r.close();
+  }
+  const auto e = vehaero::io::read_csv(exact), r = vehaero::io::read_csv(rounded);
+  for (std::size_t k = 0; k < values.size(); ++k) {
+    CAPTURE(k, values[k]);
+    CHECK(e.rows[0][k] == values[k]);
+  }
+  CHECK(r.rows[0][0] != values[0]);  // 10 digits do lose it (the check above can fail)
+  CHECK(r.rows[0][6] == 1.0);
 }
 
 TEST_CASE("reading a malformed CSV names file and line", "[io][csv]") {

@@ -53,7 +53,8 @@ if(TARGET vehaero-flow)
 
   # Restart into the same directory (the usual way to continue a run): the CSV histories keep the
   # first segment's rows up to the checkpoint and go on; the probe history then equals the one of
-  # the uninterrupted run (1e-12, as above), and the first fields file is kept beside the new one.
+  # the uninterrupted run (1e-12, as above; the probes are written round-trip exact, so a
+  # difference at round-off cannot flip a printed digit), and the first fields file is kept beside the new one.
   add_test(NAME flow_app_continue_first
            COMMAND ${CMAKE_COMMAND} -DAPP=${app} "-DARGS=${case}|--steps|150|--output-dir|${work}/same"
                    "-DEXPECT=150 steps to t" -DOUTPUT_DIR=${work}/same "-DOUTPUT_FILES=probes.csv|checkpoint.0of1"

@@ -155,8 +155,10 @@ void laplacian_kernel(const Geometry& g, const ScalarField& gamma, const In& phi
   const ScalarField alpha = g.edge_alpha;
   const SymTensorField moment = g.edge_moment;
   const HessianScratch hess = g.hessian_scratch;
+  // Cleared, then added to edge by edge: faster for this flux than overwriting by rows (edge_loop.hpp).
+  Kokkos::deep_copy(out, 0.0);
   scatter_edges<nc>(
-      "fv::laplacian", g, out, EdgeOutput::overwrite, KOKKOS_LAMBDA(Index e, Index i, Index j, Real * f) {
+      "fv::laplacian", g, out, EdgeOutput::add, KOKKOS_LAMBDA(Index e, Index i, Index j, Real * f) {
         const Real gf = 0.5 * (gamma(i) + gamma(j));
         const Real al = alpha(e);
         // Non-orthogonal part of the area vector: k = A - alpha d.

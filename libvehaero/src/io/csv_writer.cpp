@@ -35,7 +35,7 @@ void CsvWriter::write_row(const std::vector<double>& values) {
   std::string line;
   for (std::size_t i = 0; i < values.size(); ++i) {
     if (i) line += ',';
-    line += fmt::format("{:.{}g}", values[i], digits_);
+    line += digits_ == round_trip ? fmt::format("{}", values[i]) : fmt::format("{:.{}g}", values[i], digits_);
   }
   line += '\n';
   file_.stream() << line;

@@ -9,13 +9,16 @@
 // redone whenever the mesh is re-partitioned or adapted, and on GPUs atomic adds to doubles are
 // fast.
 //
-// On a single-threaded space (Kokkos::Serial) there is no race, and the driver runs the edges node
-// by node (rows of Geometry::edge_row), from the last node down: the flux into a row's own node is
-// summed in registers and stored once, and a result that is to be overwritten needs no clearing
-// pass, because in descending order a node's row comes before every row that adds to it (all of
-// those have a smaller first node). Measured on the 1 M-node truck (docs/performance.md, session 5):
-// the convection operator 35 -> 25 ms against edge by edge with plain adds, of which the clearing
-// pass was 3 ms.
+// On a single-threaded space (Kokkos::Serial) there is no race and plain adds are used. An
+// operator whose result the loop overwrites (EdgeOutput::overwrite) runs node by node (rows of
+// Geometry::edge_row), from the last node and its last edge down: the flux into a row's own node
+// is summed in registers and stored once, and no clearing pass is needed, because in descending
+// order a node's own row comes before every row that adds to it (all of those have a smaller
+// first node). Measured on the 1 M-node truck, same process (docs/performance.md, session 5):
+// convection 33 -> 24.5 ms against edge by edge (35 ms before the flux change), divergence
+// 15 -> 12 ms, least-squares gradient 83-92 -> 79-84 ms. Loops that add to a result
+// (EdgeOutput::add) run edge by edge in ascending order: the Laplacian, whose flux reads 13 edge
+// arrays, measured 88-91 ms so against 94-101 ms by descending rows, and clears its result first.
 #include <Kokkos_Core.hpp>
 #include <type_traits>
 
@@ -64,9 +67,10 @@ KOKKOS_FORCEINLINE_FUNCTION void scatter_add(const View& v, Index n, int c, Real
 
 namespace detail {
 
-/// The single-threaded driver: rows from the last node down (see the file comment).
-template <int N, EdgeScatter S, bool Overwrite, class Out, class Flux>
-void scatter_rows_descending(const char* label, const Geometry& g, const Out& out, const Flux& flux) {
+/// The single-threaded driver of an overwritten result: rows from the last node down, each row's
+/// edges from its last one down (see the file comment).
+template <int N, EdgeScatter S, class Out, class Flux>
+void overwrite_rows_descending(const char* label, const Geometry& g, const Out& out, const Flux& flux) {
   const IndexArray row = g.edge_row, ej = g.edge_j;
   const Index num_nodes = g.num_nodes;
   // One "parallel" iteration that holds the whole ordered loop: the order is the algorithm, and
@@ -75,7 +79,7 @@ void scatter_rows_descending(const char* label, const Geometry& g, const Out& ou
       label, Kokkos::RangePolicy<ExecSpace>(0, 1), KOKKOS_LAMBDA(const Index) {
         for (Index i = num_nodes - 1; i >= 0; --i) {
           Real sum[N] = {};
-          for (Index e = row(i); e < row(i + 1); ++e) {
+          for (Index e = row(i + 1) - 1; e >= row(i); --e) {
             const Index j = ej(e);
             Real f[N];
             flux(e, i, j, f);
@@ -84,12 +88,7 @@ void scatter_rows_descending(const char* label, const Geometry& g, const Out& ou
               at(out, j, c) += S == EdgeScatter::antisymmetric ? -f[c] : f[c];
             }
           }
-          for (int c = 0; c < N; ++c) {
-            if constexpr (Overwrite)
-              at(out, i, c) = sum[c];
-            else
-              at(out, i, c) += sum[c];
-          }
+          for (int c = 0; c < N; ++c) at(out, i, c) = sum[c];
         }
       });
 }
@@ -99,32 +98,31 @@ void scatter_rows_descending(const char* label, const Geometry& g, const Out& ou
 /// Runs `flux(e, i, j, F)` for every edge; the lambda fills `Real F[N]` (the flux from i to j)
 /// and the driver adds it to `out(i, :)` and, with the sign of `S`, to `out(j, :)`. `out` is a
 /// rank-1 view (N == 1), a rank-2 view with at least N columns (the first N are written) or a
-/// TensorField (N == 9, row-major
-/// components). With EdgeOutput::add the sums are added to what `out` holds; with
-/// EdgeOutput::overwrite they replace it (every node, also one without edges, which gets 0).
-/// The order in which one node's contributions are summed is the driver's (round-off may differ
-/// between execution spaces); the lambda must not read `out`.
+/// TensorField (N == 9, row-major components). With EdgeOutput::add the sums are added to what
+/// `out` holds; with EdgeOutput::overwrite they replace it (at every node; one without edges gets
+/// 0). The order in which one node's contributions are summed is the driver's (round-off differs
+/// between the two modes and between execution spaces); the lambda must not read `out`.
 template <int N, EdgeScatter S = EdgeScatter::antisymmetric, class Out, class Flux>
 void scatter_edges(const char* label, const Geometry& g, const Out& out, EdgeOutput mode, const Flux& flux) {
   if constexpr (detail::RunsSingleThreaded<ExecSpace>::value) {
-    if (mode == EdgeOutput::overwrite)
-      detail::scatter_rows_descending<N, S, true>(label, g, out, flux);
-    else
-      detail::scatter_rows_descending<N, S, false>(label, g, out, flux);
+    if (mode == EdgeOutput::overwrite) {
+      detail::overwrite_rows_descending<N, S>(label, g, out, flux);
+      return;
+    }
   } else {
     if (mode == EdgeOutput::overwrite) Kokkos::deep_copy(out, 0.0);
-    const IndexArray ei = g.edge_i, ej = g.edge_j;
-    Kokkos::parallel_for(
-        label, Kokkos::RangePolicy<ExecSpace>(0, g.num_edges), KOKKOS_LAMBDA(const Index e) {
-          const Index i = ei(e), j = ej(e);
-          Real f[N];
-          flux(e, i, j, f);
-          for (int c = 0; c < N; ++c) {
-            Kokkos::atomic_add(&detail::at(out, i, c), f[c]);
-            Kokkos::atomic_add(&detail::at(out, j, c), S == EdgeScatter::antisymmetric ? -f[c] : f[c]);
-          }
-        });
   }
+  const IndexArray ei = g.edge_i, ej = g.edge_j;
+  Kokkos::parallel_for(
+      label, Kokkos::RangePolicy<ExecSpace>(0, g.num_edges), KOKKOS_LAMBDA(const Index e) {
+        const Index i = ei(e), j = ej(e);
+        Real f[N];
+        flux(e, i, j, f);
+        for (int c = 0; c < N; ++c) {
+          detail::scatter_add(out, i, c, f[c]);
+          detail::scatter_add(out, j, c, S == EdgeScatter::antisymmetric ? -f[c] : f[c]);
+        }
+      });
 }
 
 /// The same, adding to `out` (EdgeOutput::add).

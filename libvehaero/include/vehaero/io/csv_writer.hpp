@@ -10,6 +10,9 @@ namespace vehaero::io {
 
 class CsvWriter {
  public:
+  /// `significant_digits` = round_trip: each value with the fewest digits that read back as the same
+  /// double (what a restarted run's histories need to be compared with an uninterrupted one).
+  static constexpr int round_trip = 0;
   /// `comments` are written first as lines starting with "# " (units, provenance, case file).
   CsvWriter(const std::string& path, std::vector<std::string> columns, std::vector<std::string> comments = {},
             int significant_digits = 10);
