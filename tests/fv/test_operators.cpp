@@ -261,8 +261,8 @@ namespace {
 /// The edge-loop driver against a plain edge-by-edge sum on the host: `out` is first filled with
 /// `prefill` (a result to be overwritten, or one to be added to), flux(e, i, j, c) is the flux of
 /// component c. Returns the largest difference relative to the largest value.
-template <int N, fv::EdgeScatter S, class Out>
-Real driver_defect(const fv::Geometry& g, const Out& out, fv::EdgeOutput mode, Real prefill) {
+template <int N, fv::EdgeScatter S, fv::EdgeOutput mode, class Out>
+Real driver_defect(const fv::Geometry& g, const Out& out, Real prefill) {
   Kokkos::deep_copy(out, prefill);
   const fv::VectorField delta = g.edge_delta;
   // A flux that differs per edge, per end and per component, so that a wrong node, sign or
@@ -270,8 +270,8 @@ Real driver_defect(const fv::Geometry& g, const Out& out, fv::EdgeOutput mode, R
   auto flux_of = [](Index e, Index i, Index j, int c, Real dx) {
     return (1 + c) * dx + 1e-3 * e - 2e-3 * i + 3e-4 * j * (c + 1);
   };
-  fv::scatter_edges<N, S>(
-      "test::driver", g, out, mode, KOKKOS_LAMBDA(Index e, Index i, Index j, Real * f) {
+  fv::scatter_edges<N, S, mode>(
+      "test::driver", g, out, KOKKOS_LAMBDA(Index e, Index i, Index j, Real * f) {
         for (int c = 0; c < N; ++c) f[c] = flux_of(e, i, j, c, delta(e, c % 3));
       });
   const auto hi = host(g.edge_i), hj = host(g.edge_j);
@@ -315,14 +315,14 @@ TEST_CASE("edge-loop driver: every edge's flux on both ends, overwriting or addi
   using fv::EdgeOutput;
   using fv::EdgeScatter;
   // Overwrite: what the field held before (here 1e6, far larger than any sum) must be gone.
-  CHECK(driver_defect<1, EdgeScatter::antisymmetric>(g, scalar, EdgeOutput::overwrite, 1e6) < 1e-14);
-  CHECK(driver_defect<3, EdgeScatter::antisymmetric>(g, vector, EdgeOutput::overwrite, 1e6) < 1e-14);
-  CHECK(driver_defect<9, EdgeScatter::symmetric>(g, tensor, EdgeOutput::overwrite, -1e6) < 1e-14);
-  CHECK(driver_defect<3, EdgeScatter::symmetric>(g, vector, EdgeOutput::overwrite, 1e6) < 1e-14);
+  CHECK(driver_defect<1, EdgeScatter::antisymmetric, EdgeOutput::overwrite>(g, scalar, 1e6) < 1e-14);
+  CHECK(driver_defect<3, EdgeScatter::antisymmetric, EdgeOutput::overwrite>(g, vector, 1e6) < 1e-14);
+  CHECK(driver_defect<9, EdgeScatter::symmetric, EdgeOutput::overwrite>(g, tensor, -1e6) < 1e-14);
+  CHECK(driver_defect<3, EdgeScatter::symmetric, EdgeOutput::overwrite>(g, vector, 1e6) < 1e-14);
   // Add: the sums land on top of what was there.
-  CHECK(driver_defect<1, EdgeScatter::symmetric>(g, scalar, EdgeOutput::add, 0.5) < 1e-14);
-  CHECK(driver_defect<3, EdgeScatter::antisymmetric>(g, vector, EdgeOutput::add, -2.0) < 1e-14);
-  CHECK(driver_defect<9, EdgeScatter::antisymmetric>(g, tensor, EdgeOutput::add, 3.0) < 1e-14);
+  CHECK(driver_defect<1, EdgeScatter::symmetric, EdgeOutput::add>(g, scalar, 0.5) < 1e-14);
+  CHECK(driver_defect<3, EdgeScatter::antisymmetric, EdgeOutput::add>(g, vector, -2.0) < 1e-14);
+  CHECK(driver_defect<9, EdgeScatter::antisymmetric, EdgeOutput::add>(g, tensor, 3.0) < 1e-14);
 }
 
 TEST_CASE("make_geometry rejects inconsistent input with a message", "[fv][geometry]") {

@@ -269,8 +269,8 @@ void IncompressibleFlow::Impl::classify_boundary() {
 void IncompressibleFlow::Impl::compute_diffusion_rate() {
   const fv::Geometry& geo = *g;
   const fv::ScalarField alpha = geo.edge_alpha, vol = geo.volume;
-  fv::scatter_edges<1, fv::EdgeScatter::symmetric>(
-      "flow::diffusion_rate", geo, node_work, fv::EdgeOutput::overwrite,
+  fv::scatter_edges<1, fv::EdgeScatter::symmetric, fv::EdgeOutput::overwrite>(
+      "flow::diffusion_rate", geo, node_work,
       KOKKOS_LAMBDA(Index e, Index, Index, Real * f) { f[0] = alpha(e); });
   Kokkos::deep_copy(alpha_sum, node_work);
   const fv::ScalarField w = node_work;
@@ -697,8 +697,8 @@ Real IncompressibleFlow::courant_number(const FlowState& st, Real dt) const {
   const auto& m = *impl_;
   const fv::Geometry& geo = *m.g;
   const fv::ScalarField w = m.node_work, mdot = st.mass_flux, mb = st.boundary_mass_flux, vol = geo.volume;
-  fv::scatter_edges<1, fv::EdgeScatter::symmetric>(
-      "flow::courant_edges", geo, w, fv::EdgeOutput::overwrite,
+  fv::scatter_edges<1, fv::EdgeScatter::symmetric, fv::EdgeOutput::overwrite>(
+      "flow::courant_edges", geo, w,
       KOKKOS_LAMBDA(Index e, Index, Index, Real * f) { f[0] = mdot(e) < 0 ? -mdot(e) : mdot(e); });
   fv::scatter_boundary<1>(
       "flow::courant_boundary", geo, 0, geo.num_boundary, w,

@@ -21,9 +21,8 @@ template <class In, class Out>
 void green_gauss_impl(const Geometry& g, const In& phi, const Out& grad) {
   constexpr int nc = components<In>();
   const VectorField area = g.edge_area, barea = g.boundary_area;
-  scatter_edges<3 * nc>(
-      "fv::green_gauss_edges", g, grad, EdgeOutput::overwrite,
-      KOKKOS_LAMBDA(Index e, Index i, Index j, Real * f) {
+  scatter_edges<3 * nc, EdgeScatter::antisymmetric, EdgeOutput::overwrite>(
+      "fv::green_gauss_edges", g, grad, KOKKOS_LAMBDA(Index e, Index i, Index j, Real * f) {
         for (int c = 0; c < nc; ++c) {
           const Real face = 0.5 * (comp(phi, i, c) + comp(phi, j, c));
           for (int d = 0; d < 3; ++d) f[3 * c + d] = face * area(e, d);
@@ -47,9 +46,8 @@ void least_squares_impl(const Geometry& g, const In& phi, const Out& grad) {
   constexpr int nc = components<In>();
   const VectorField delta = g.edge_delta;
   // Right-hand side sum_j w d (phi_j - phi_i); identical seen from i and from j.
-  scatter_edges<3 * nc, EdgeScatter::symmetric>(
-      "fv::least_squares_rhs", g, grad, EdgeOutput::overwrite,
-      KOKKOS_LAMBDA(Index e, Index i, Index j, Real * f) {
+  scatter_edges<3 * nc, EdgeScatter::symmetric, EdgeOutput::overwrite>(
+      "fv::least_squares_rhs", g, grad, KOKKOS_LAMBDA(Index e, Index i, Index j, Real * f) {
         const Real dx = delta(e, 0), dy = delta(e, 1), dz = delta(e, 2);
         const Real w = 1.0 / (dx * dx + dy * dy + dz * dz);
         for (int c = 0; c < nc; ++c) {
@@ -85,8 +83,8 @@ void symmetric_hessians(const Geometry& g, const Grad& grad, const HessianScratc
   const VectorField delta = g.edge_delta;
   // Right-hand sides sum_j w d (grad_j - grad_i)^T, the same seen from both ends (slots 0 .. 9 nc;
   // the others are not read).
-  scatter_edges<9 * nc, EdgeScatter::symmetric>(
-      "fv::hessian_rhs", g, hess, EdgeOutput::overwrite, KOKKOS_LAMBDA(Index e, Index i, Index j, Real * f) {
+  scatter_edges<9 * nc, EdgeScatter::symmetric, EdgeOutput::overwrite>(
+      "fv::hessian_rhs", g, hess, KOKKOS_LAMBDA(Index e, Index i, Index j, Real * f) {
         const Real d[3] = {delta(e, 0), delta(e, 1), delta(e, 2)};
         const Real w = 1.0 / (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
         for (int c = 0; c < nc; ++c)
@@ -158,7 +156,7 @@ void laplacian_kernel(const Geometry& g, const ScalarField& gamma, const In& phi
   // Cleared, then added to edge by edge: faster for this flux than overwriting by rows (edge_loop.hpp).
   Kokkos::deep_copy(out, 0.0);
   scatter_edges<nc>(
-      "fv::laplacian", g, out, EdgeOutput::add, KOKKOS_LAMBDA(Index e, Index i, Index j, Real * f) {
+      "fv::laplacian", g, out, KOKKOS_LAMBDA(Index e, Index i, Index j, Real * f) {
         const Real gf = 0.5 * (gamma(i) + gamma(j));
         const Real al = alpha(e);
         // Non-orthogonal part of the area vector: k = A - alpha d.
@@ -199,9 +197,8 @@ void convection_impl(const Geometry& g, const ScalarField& edge_flux, const Scal
                      const In& phi, Real beta, const Out& out) {
   constexpr int nc = components<In>();
   require(beta >= 0 && beta <= 1, "convection: the upwind fraction {} is outside [0, 1]", beta);
-  scatter_edges<nc>(
-      "fv::convection_edges", g, out, EdgeOutput::overwrite,
-      KOKKOS_LAMBDA(Index e, Index i, Index j, Real * f) {
+  scatter_edges<nc, EdgeScatter::antisymmetric, EdgeOutput::overwrite>(
+      "fv::convection_edges", g, out, KOKKOS_LAMBDA(Index e, Index i, Index j, Real * f) {
         detail::central_upwind_flux<nc>(phi, i, j, edge_flux(e), beta, f);
       });
   scatter_boundary<nc>(
@@ -227,8 +224,8 @@ void least_squares_gradient(const Geometry& g, const VectorField& u, const Tenso
 
 void divergence(const Geometry& g, const ScalarField& edge_flux, const ScalarField& boundary_flux,
                 const ScalarField& div) {
-  scatter_edges<1>(
-      "fv::divergence_edges", g, div, EdgeOutput::overwrite,
+  scatter_edges<1, EdgeScatter::antisymmetric, EdgeOutput::overwrite>(
+      "fv::divergence_edges", g, div,
       KOKKOS_LAMBDA(Index e, Index, Index, Real * f) { f[0] = edge_flux(e); });
   scatter_boundary<1>(
       "fv::divergence_boundary", g, 0, g.num_boundary, div,

@@ -132,9 +132,8 @@ void convection_kernel(const Geometry& g, const ScalarField& edge_flux, const Sc
                        Real kappa, const Out& out) {
   constexpr int nc = components<In>();
   const VectorField delta = g.edge_delta;
-  scatter_edges<nc>(
-      "fv::convection_limited_edges", g, out, EdgeOutput::overwrite,
-      KOKKOS_LAMBDA(Index e, Index i, Index j, Real * f) {
+  scatter_edges<nc, EdgeScatter::antisymmetric, EdgeOutput::overwrite>(
+      "fv::convection_limited_edges", g, out, KOKKOS_LAMBDA(Index e, Index i, Index j, Real * f) {
         const Real m = edge_flux(e);
         detail::central_upwind_flux<nc>(phi, i, j, m, beta, f);
         if constexpr (Limited) {

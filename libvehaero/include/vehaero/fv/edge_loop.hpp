@@ -102,33 +102,27 @@ void overwrite_rows_descending(const char* label, const Geometry& g, const Out& 
 /// `out` holds; with EdgeOutput::overwrite they replace it (at every node; one without edges gets
 /// 0). The order in which one node's contributions are summed is the driver's (round-off differs
 /// between the two modes and between execution spaces); the lambda must not read `out`.
-template <int N, EdgeScatter S = EdgeScatter::antisymmetric, class Out, class Flux>
-void scatter_edges(const char* label, const Geometry& g, const Out& out, EdgeOutput mode, const Flux& flux) {
-  if constexpr (detail::RunsSingleThreaded<ExecSpace>::value) {
-    if (mode == EdgeOutput::overwrite) {
-      detail::overwrite_rows_descending<N, S>(label, g, out, flux);
-      return;
-    }
-  } else {
-    if (mode == EdgeOutput::overwrite) Kokkos::deep_copy(out, 0.0);
-  }
-  const IndexArray ei = g.edge_i, ej = g.edge_j;
-  Kokkos::parallel_for(
-      label, Kokkos::RangePolicy<ExecSpace>(0, g.num_edges), KOKKOS_LAMBDA(const Index e) {
-        const Index i = ei(e), j = ej(e);
-        Real f[N];
-        flux(e, i, j, f);
-        for (int c = 0; c < N; ++c) {
-          detail::scatter_add(out, i, c, f[c]);
-          detail::scatter_add(out, j, c, S == EdgeScatter::antisymmetric ? -f[c] : f[c]);
-        }
-      });
-}
-
-/// The same, adding to `out` (EdgeOutput::add).
-template <int N, EdgeScatter S = EdgeScatter::antisymmetric, class Out, class Flux>
+/// `Mode` is a template argument so that only the loop a kernel uses is compiled with its flux
+/// (with both, the Laplacian's edge loop was register-allocated worse and ran 20 % slower).
+template <int N, EdgeScatter S = EdgeScatter::antisymmetric, EdgeOutput Mode = EdgeOutput::add, class Out,
+          class Flux>
 void scatter_edges(const char* label, const Geometry& g, const Out& out, const Flux& flux) {
-  scatter_edges<N, S>(label, g, out, EdgeOutput::add, flux);
+  if constexpr (Mode == EdgeOutput::overwrite && detail::RunsSingleThreaded<ExecSpace>::value) {
+    detail::overwrite_rows_descending<N, S>(label, g, out, flux);
+  } else {
+    if constexpr (Mode == EdgeOutput::overwrite) Kokkos::deep_copy(out, 0.0);
+    const IndexArray ei = g.edge_i, ej = g.edge_j;
+    Kokkos::parallel_for(
+        label, Kokkos::RangePolicy<ExecSpace>(0, g.num_edges), KOKKOS_LAMBDA(const Index e) {
+          const Index i = ei(e), j = ej(e);
+          Real f[N];
+          flux(e, i, j, f);
+          for (int c = 0; c < N; ++c) {
+            detail::scatter_add(out, i, c, f[c]);
+            detail::scatter_add(out, j, c, S == EdgeScatter::antisymmetric ? -f[c] : f[c]);
+          }
+        });
+  }
 }
 
 /// Runs `flux(b, n, F)` for the boundary entries [begin, end) (one patch, or all of them) and
