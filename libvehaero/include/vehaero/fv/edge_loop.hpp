@@ -102,8 +102,7 @@ void overwrite_rows_descending(const char* label, const Geometry& g, const Out& 
 /// `out` holds; with EdgeOutput::overwrite they replace it (at every node; one without edges gets
 /// 0). The order in which one node's contributions are summed is the driver's (round-off differs
 /// between the two modes and between execution spaces); the lambda must not read `out`.
-/// `Mode` is a template argument so that only the loop a kernel uses is compiled with its flux
-/// (with both, the Laplacian's edge loop was register-allocated worse and ran 20 % slower).
+/// `Mode` is a template argument so that only the loop a kernel uses is compiled with its flux.
 template <int N, EdgeScatter S = EdgeScatter::antisymmetric, EdgeOutput Mode = EdgeOutput::add, class Out,
           class Flux>
 void scatter_edges(const char* label, const Geometry& g, const Out& out, const Flux& flux) {
