@@ -73,6 +73,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -118,6 +119,10 @@ struct MeshSpec {
   std::string file;
   bool renumber = true;                  ///< reverse Cuthill-McKee (numbering = "rcm")
   std::vector<std::string> patch_names;  ///< known before the mesh is built (for [flow])
+  /// A mesh file as read while checking the case (for its patch names), kept so that the run does
+  /// not read the file a second time; the run takes it over (afterwards it is empty, and a second
+  /// run of the same case reads the file again).
+  std::shared_ptr<mesh::Mesh> file_mesh;
 };
 
 struct Probe {
@@ -228,6 +233,11 @@ mesh::Mesh generate_or_read_mesh(const MeshSpec& s) {
     case MeshSpec::Kind::file:
       break;
   }
+  if (s.file_mesh && s.file_mesh->num_nodes() > 0) {
+    mesh::Mesh m = std::move(*s.file_mesh);  // not copied: the global mesh is the largest object here
+    *s.file_mesh = mesh::Mesh{};
+    return m;
+  }
   return io::read_cgns_mesh(s.file);
 }
 
@@ -268,8 +278,11 @@ Case read_case(const std::string& path) {
   c.path = path;
   const fs::path case_dir = fs::path(path).parent_path();
   c.mesh = read_mesh(root.table("mesh"), case_dir);
-  // The patches of a mesh file are known only from the file (cheap to read next to a run).
-  if (c.mesh.kind == MeshSpec::Kind::file) c.mesh.patch_names = io::read_cgns_mesh(c.mesh.file).patch_names;
+  // The patches of a mesh file are known only from the file: read it once, here, and keep it for the run.
+  if (c.mesh.kind == MeshSpec::Kind::file) {
+    c.mesh.file_mesh = std::make_shared<mesh::Mesh>(io::read_cgns_mesh(c.mesh.file));
+    c.mesh.patch_names = c.mesh.file_mesh->patch_names;
+  }
   c.flow = flow::read_flow_settings(root.table("flow"), c.mesh.patch_names);
   flow::read_les_settings(root, c.flow);  // [les], [wall_model]: none = laminar
 
