@@ -73,9 +73,9 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
-#include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <fmt/format.h>
@@ -120,9 +120,8 @@ struct MeshSpec {
   bool renumber = true;                  ///< reverse Cuthill-McKee (numbering = "rcm")
   std::vector<std::string> patch_names;  ///< known before the mesh is built (for [flow])
   /// A mesh file as read while checking the case (for its patch names), kept so that the run does
-  /// not read the file a second time; the run takes it over (afterwards it is empty, and a second
-  /// run of the same case reads the file again).
-  std::shared_ptr<mesh::Mesh> file_mesh;
+  /// not read the file a second time; build_mesh() takes it (moved out, not copied).
+  std::optional<mesh::Mesh> file_mesh;
 };
 
 struct Probe {
@@ -222,7 +221,7 @@ MeshSpec read_mesh(const CaseTable& m, const fs::path& case_dir) {
   return s;
 }
 
-mesh::Mesh generate_or_read_mesh(const MeshSpec& s) {
+mesh::Mesh generate_or_read_mesh(MeshSpec& s) {
   switch (s.kind) {
     case MeshSpec::Kind::box:
       return mesh::make_box(s.box);
@@ -233,15 +232,15 @@ mesh::Mesh generate_or_read_mesh(const MeshSpec& s) {
     case MeshSpec::Kind::file:
       break;
   }
-  if (s.file_mesh && s.file_mesh->num_nodes() > 0) {
+  if (s.file_mesh) {
     mesh::Mesh m = std::move(*s.file_mesh);  // not copied: the global mesh is the largest object here
-    *s.file_mesh = mesh::Mesh{};
+    s.file_mesh.reset();
     return m;
   }
   return io::read_cgns_mesh(s.file);
 }
 
-mesh::Mesh build_mesh(const MeshSpec& s) {
+mesh::Mesh build_mesh(MeshSpec& s) {
   mesh::Mesh m = generate_or_read_mesh(s);
   if (s.renumber) mesh::renumber_nodes(m, mesh::reverse_cuthill_mckee(m));
   return m;
@@ -280,7 +279,7 @@ Case read_case(const std::string& path) {
   c.mesh = read_mesh(root.table("mesh"), case_dir);
   // The patches of a mesh file are known only from the file: read it once, here, and keep it for the run.
   if (c.mesh.kind == MeshSpec::Kind::file) {
-    c.mesh.file_mesh = std::make_shared<mesh::Mesh>(io::read_cgns_mesh(c.mesh.file));
+    c.mesh.file_mesh = io::read_cgns_mesh(c.mesh.file);
     c.mesh.patch_names = c.mesh.file_mesh->patch_names;
   }
   c.flow = flow::read_flow_settings(root.table("flow"), c.mesh.patch_names);
@@ -354,7 +353,7 @@ std::uint64_t node_fingerprint(const std::vector<Vec3>& points) {
   return h;
 }
 
-void build_domain(Domain& d, const MeshSpec& spec, const Communicator& comm) {
+void build_domain(Domain& d, MeshSpec& spec, const Communicator& comm) {
   d.global = build_mesh(spec);
   require(d.global.patch_names == spec.patch_names, "the mesh's patches differ from those expected");
   d.dual = mesh::build_dual_geometry(d.global);
@@ -721,7 +720,7 @@ std::vector<std::vector<double>> earlier_rows(const std::string& path,
   return rows;
 }
 
-int run(const Case& c, const std::string& restart, const Communicator& comm) {
+int run(Case c, const std::string& restart, const Communicator& comm) {
   const bool root = comm.is_root();
   WallTimer setup_timer;
   Domain d;
@@ -1003,7 +1002,7 @@ int main(int argc, char** argv) {
       return 1;
     }
     try {
-      return run(c, restart, world);
+      return run(std::move(c), restart, world);
     } catch (const std::exception& e) {
       std::fflush(stdout);
       fmt::print(stderr, "vehaero-flow: error: {}\n", e.what());
