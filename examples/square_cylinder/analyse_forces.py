@@ -10,16 +10,19 @@ crossings (interpolated linearly between samples), St = D / (U T).
                       [--reference square_cylinder_benchmarks.csv --case NAME --tolerance 0.05]
                       [--quantities St,Cd,Cl_rms] [--check Cd:mean_drag_coefficient_from_wake_momentum:0.15]
                       [--summary summary.txt]
+    analyse_forces.py --self-test
 
 With --reference, each quantity is compared with the row (case, quantity) of the reference CSV
 (value, or the middle of lower..upper with the interval's half width added to the tolerance), and
 the exit status is 1 when any differs by more than the tolerance (relative), 2 on bad input.
 --check QUANTITY:REFERENCE_QUANTITY:TOLERANCE (repeatable) replaces the default comparison of that
 quantity: with another row of the reference file and its own tolerance.
+--self-test checks the statistics on synthetic histories of known St, mean Cd and rms Cl.
 """
 import argparse
 import csv
 import math
+import os
 import sys
 
 QUANTITY_COLUMNS = {
@@ -52,6 +55,8 @@ def read_history(path):
             cl.append(float(row["Cy"]))
         except (TypeError, ValueError):
             fail(f"{path}: data row {n}: not a number")
+        if not all(math.isfinite(x) for x in (t[-1], cd[-1], cl[-1])):
+            fail(f"{path}: data row {n}: NaN or Inf (the run diverged?)")
     return t, cd, cl
 
 
@@ -151,12 +156,68 @@ def plot(path, t, cd, cl, stats, title):
     )
     fig.tight_layout()
     fig.savefig(path + ".partial.png", dpi=120)
-    import os
 
     os.replace(path + ".partial.png", path)
 
 
+def synthetic(times, period, cl_mean, cl_amplitude, cd_mean):
+    """Lift at the shedding frequency, drag at twice it (as behind a bluff body), both with a phase."""
+    cl = [cl_mean + cl_amplitude * math.sin(2 * math.pi * x / period + 0.4) for x in times]
+    cd = [cd_mean + 0.1 * math.sin(4 * math.pi * x / period + 1.1) for x in times]
+    return cd, cl
+
+
+def self_test():
+    """Known St, mean Cd, rms Cl recovered from uniform and from irregular samples; bad input refused."""
+    import random
+    import tempfile
+
+    period, cl_mean, cl_amplitude, cd_mean = 6.25, 0.2, 1.5, 1.4  # St = 0.16 for D = U = 1
+    exact = {"St": 1 / period, "Cd": cd_mean, "Cl_rms": cl_amplitude / math.sqrt(2), "Cl_mean": cl_mean}
+
+    def worst_error(times):
+        cd, cl = synthetic(times, period, cl_mean, cl_amplitude, cd_mean)
+        s = statistics(times, cd, cl, 20.0, 1.0, 1.0)
+        return max(abs(s[q] - v) / abs(v) for q, v in exact.items()), s
+
+    # 200 samples a period: every period is sampled alike, so the interpolated crossings are exactly one
+    # period apart and the trapezoid rule over whole periods of a trigonometric signal is exact: round-off
+    # (measured 2.9e-15).
+    error, s = worst_error([k * period / 200 for k in range(0, 16001) if k * period / 200 <= 100])
+    assert error < 1e-13, (error, s)
+    assert s["periods"] == 12 and s["period_spread"] < 1e-13, s
+    # Irregular steps (the adaptive time step of a run), 50 to 400 a period: the O(dt^2) errors of the
+    # linear interpolation at the crossings and in the trapezoid rule; worst the mean lift (1.2e-4 of
+    # its 0.2), St 2e-7.
+    rng = random.Random(7)
+    times = [0.0]
+    while times[-1] < 100:
+        times.append(times[-1] + period * rng.uniform(1 / 400, 1 / 50))
+    error, s = worst_error(times)
+    assert error < 5e-4, (error, s)
+    # A 5 % longer period gives St 1/1.05 of the above (measured to 5e-8).
+    cd, cl = synthetic(times, 1.05 * period, cl_mean, cl_amplitude, cd_mean)
+    assert abs(statistics(times, cd, cl, 20.0, 1.0, 1.0)["St"] * period - 1 / 1.05) < 1e-6
+    # A NaN in the history, and too short a run, are refused (exit status 2), not averaged.
+    with tempfile.TemporaryDirectory() as tmp:
+        path = os.path.join(tmp, "forces.csv")
+        with open(path, "w") as f:
+            f.write("time,Cx,Cy\n0,1.4,0\n0.1,nan,0.1\n")
+        for call in (lambda: read_history(path), lambda: statistics([0.1 * k for k in range(50)], [1.0] * 50,
+                                                                    [0.0] * 50, 1.0, 1.0, 1.0)):
+            try:
+                call()
+            except SystemExit as e:
+                assert e.code == 2
+            else:
+                raise AssertionError("bad input was accepted")
+    print("analyse_forces.py: self-test passed")
+    return 0
+
+
 def main():
+    if sys.argv[1:] == ["--self-test"]:
+        return self_test()
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("forces")
     p.add_argument("--skip", type=float, default=None, help="start-up to leave out (default: half the run)")
@@ -215,7 +276,6 @@ def main():
     if a.summary:
         with open(a.summary + ".partial", "w") as f:
             f.write("\n".join(lines) + "\n")
-        import os
 
         os.replace(a.summary + ".partial", a.summary)
     if a.plot:

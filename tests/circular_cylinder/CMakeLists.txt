@@ -48,6 +48,7 @@ if(TARGET vehaero-flow AND VEHAERO_PYTHON3)
   add_test(NAME oscillating_cylinder_published
            COMMAND ${VEHAERO_PYTHON3} ${example}/analyse_inline_force.py ${work}/oscillating/forces.csv --periods 4
                    --plot ${work}/oscillating/inline_force.png --summary ${work}/oscillating/summary.txt)
+  # "long" too: CTest runs a test's fixture set-up with it, so -LE long must leave this out as well.
   set_tests_properties(oscillating_cylinder_published PROPERTIES FIXTURES_REQUIRED oscillating_cylinder
-                       LABELS "validation")
+                       LABELS "validation;long")
 endif()

@@ -12,6 +12,7 @@
 #include <catch2/matchers/catch_matchers_string.hpp>
 
 #include "error_message.hpp"
+#include "error_norms.hpp"
 #include "vehaero/core/case_file.hpp"
 #include "vehaero/mesh/circular_cylinder.hpp"
 #include "vehaero/mesh/dual_geometry.hpp"
@@ -141,9 +142,9 @@ TEST_CASE("circular cylinder radii: wall cell, growth, square cells, exact far f
   for (std::size_t i = 0; i + 2 < r.size(); ++i) {
     REQUIRE(r[i + 1] > r[i]);
     const Real ratio = (r[i + 2] - r[i + 1]) / (r[i + 1] - r[i]);
-    worst_growth = std::max(worst_growth, ratio);
+    worst_growth = vehaero::test::max_finite(worst_growth, ratio);
     // Radial size over the circumferential size at the cell's inner radius.
-    worst_aspect = std::max(worst_aspect, (r[i + 1] - r[i]) / (r[i] * dtheta));
+    worst_aspect = vehaero::test::max_finite(worst_aspect, (r[i + 1] - r[i]) / (r[i] * dtheta));
   }
   // Growth at most g, plus the bend's change of a ratio, at worst (last cell / R) ~ dtheta (here
   // the overshoot is small and the measured worst is g (1 + 1e-5)).

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "error_norms.hpp"
 #include "test_support.hpp"
 #include "vehaero/coupler/coupled_run.hpp"
 #include "vehaero/coupler/quasi_steady_model.hpp"
@@ -90,7 +91,8 @@ TEST_CASE("quasi-steady crosswind pushes the truck to the leeward side", "[coupl
   TruckVehicleModel vehicle(make_truck(loads0));
   double max_beta = 0;
   CoupledRun run(aero, vehicle, {1e-3, 1.0});
-  run.add_observer([&](const StepRecord&) { max_beta = std::max(max_beta, aero.state().air.beta_w); });
+  run.add_observer(
+      [&](const StepRecord&) { max_beta = vehaero::test::max_finite(max_beta, aero.state().air.beta_w); });
   run.run();
   CHECK(max_beta == Approx(0.7853981633974483).margin(2e-2));  // about 45 deg: V_CW,max = U
   CHECK(vehicle.truck().state().Y > 0.1);                      // drifted towards +Y

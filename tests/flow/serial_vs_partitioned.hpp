@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "../fv/fv_test_meshes.hpp"
+#include "error_norms.hpp"
 #include "vehaero/flow/incompressible_flow.hpp"
 #include "vehaero/mesh/distributed_mesh.hpp"
 #include "vehaero/mesh/halo_exchange.hpp"
@@ -65,7 +66,7 @@ inline SerialVsPartitioned run_serial_and_partitioned(const TestMesh& global, co
   Real err = 0;
   for (Index n = 0; n < local.num_nodes; ++n) {  // ghosts included: refreshed every step
     const auto g = static_cast<Index>(dm.local_to_global[static_cast<std::size_t>(n)]);
-    for (int c = 0; c < 3; ++c) err = std::max(err, std::abs(hp(n, c) - hs(g, c)));
+    for (int c = 0; c < 3; ++c) err = vehaero::test::max_finite(err, std::abs(hp(n, c) - hs(g, c)));
   }
   return {ref, comm.max(err)};
 }

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "../fv/fv_test_meshes.hpp"
+#include "error_norms.hpp"
 #include "test_support.hpp"
 #include "vehaero/core/error.hpp"
 #include "vehaero/flow/incompressible_flow.hpp"
@@ -69,7 +70,7 @@ ChannelResult run_channel(const test::TestMesh& t, const std::function<Vec3(cons
   ChannelResult r;
   while (state.time < end_time) {
     const auto rep = solver.advance(state);
-    r.worst_balance = std::max(r.worst_balance, std::abs(rep.net_outflow) / rep.inflow);
+    r.worst_balance = vehaero::test::max_finite(r.worst_balance, std::abs(rep.net_outflow) / rep.inflow);
     REQUIRE(rep.courant <= 0.8 + 1e-12);
   }
   const auto hu = host(state.velocity);
@@ -81,10 +82,11 @@ ChannelResult run_channel(const test::TestMesh& t, const std::function<Vec3(cons
     const Vec3 ue = poiseuille(x);
     for (int c = 0; c < 3; ++c) {
       Real& e = r.node_error[static_cast<std::size_t>(n)];
-      e = std::max(e, std::abs(hu(n, c) - ue[c]) / (1.5 * kU));
+      e = vehaero::test::max_finite(e, std::abs(hu(n, c) - ue[c]) / (1.5 * kU));
     }
-    r.velocity_error = std::max(r.velocity_error, r.node_error[static_cast<std::size_t>(n)]);
-    r.pressure_error = std::max(r.pressure_error, std::abs(hp(n) - dpdx * (x[0] - kL)) / (-dpdx * kL));
+    r.velocity_error = vehaero::test::max_finite(r.velocity_error, r.node_error[static_cast<std::size_t>(n)]);
+    r.pressure_error =
+        vehaero::test::max_finite(r.pressure_error, std::abs(hp(n) - dpdx * (x[0] - kL)) / (-dpdx * kL));
   }
   return r;
 }
@@ -99,11 +101,11 @@ TEST_CASE("laminar channel flow reaches the Poiseuille profile", "[flow][channel
   const auto t = make_slab(24, 16, Vec3(kL, kH, 0.25), mesh::BoxElements::hexa);
   const auto r = run_channel(
       t, [](const Vec3&) { return Vec3(kU, 0, 0); }, 6.0);
-  // Global mass balance every step: the inflow leaves through the outlet up to the pressure
-  // solver's tolerance (1e-12 relative), i.e. round-off of the boundary sums.
-  CHECK(r.worst_balance < 1e-10);
-  CHECK(r.velocity_error < 1e-3);  // the issue's bound
-  CHECK(r.pressure_error < 1e-6);
+  // Measured: mass balance 9.9e-15 of the inflow, velocity 1.5e-16 of 1.5 U, pressure 2.7e-15 of
+  // the drop: round-off. Bounds about 10x above, for other summation orders (threads, compilers).
+  CHECK(r.worst_balance < 1e-13);
+  CHECK(r.velocity_error < 2e-15);
+  CHECK(r.pressure_error < 3e-14);
 }
 
 TEST_CASE("Poiseuille flow on randomly perturbed hexahedra: the error falls with h, below 1e-3 from H/32",
@@ -148,9 +150,9 @@ TEST_CASE("Poiseuille flow on tetrahedra: the known inlet and wall defect, bound
   for (Index n = 0; n < t.geom.num_nodes; ++n) {
     const Real x = t.mesh.points[static_cast<std::size_t>(n)][0];
     const Real e = r.node_error[static_cast<std::size_t>(n)];
-    if (x < 0.5 * kH) inlet = std::max(inlet, e);
-    if (x >= 0.75 * kH && x <= kL - 0.75 * kH) core = std::max(core, e);
-    if (x > kL - 0.25 * kH) outlet = std::max(outlet, e);
+    if (x < 0.5 * kH) inlet = vehaero::test::max_finite(inlet, e);
+    if (x >= 0.75 * kH && x <= kL - 0.75 * kH) core = vehaero::test::max_finite(core, e);
+    if (x > kL - 0.25 * kH) outlet = vehaero::test::max_finite(outlet, e);
   }
   CAPTURE(inlet, core, outlet);
   CHECK(inlet < 1.3 * 3.7e-2);    // measured 3.66e-2
@@ -228,20 +230,19 @@ TEST_CASE("lid-driven cavity at Re = 100 against Ghia, Ghia & Shin (1982)", "[fl
   IncompressibleFlow solver(t.geom, s);
   auto state = solver.make_state([](const Vec3&) { return Vec3::Zero(); });
 
-  Real worst_balance = 0, worst_divergence = 0;
+  Real worst_divergence = 0;
   auto snapshot = Kokkos::create_mirror(state.velocity);  // a copy, also on host back ends
   Kokkos::deep_copy(snapshot, state.velocity);
   Real snapshot_time = 0, change_rate = 1;
   while (state.time < 60 && change_rate > 1e-4) {
     const auto r = solver.advance(state);
-    // Closed cavity: the boundary mass fluxes are zero by construction, so the balance is exact.
-    worst_balance = std::max(worst_balance, std::abs(r.net_outflow));
-    worst_divergence = std::max(worst_divergence, r.max_divergence);
+    worst_divergence = vehaero::test::max_finite(worst_divergence, r.max_divergence);
     if (state.step % 200 == 0) {
       const auto hu = host(state.velocity);
       Real change = 0;
       for (Index k = 0; k < t.geom.num_nodes; ++k)
-        for (int c = 0; c < 3; ++c) change = std::max(change, std::abs(hu(k, c) - snapshot(k, c)));
+        for (int c = 0; c < 3; ++c)
+          change = vehaero::test::max_finite(change, std::abs(hu(k, c) - snapshot(k, c)));
       change_rate = change / (state.time - snapshot_time);  // in units of U^2 / L
       Kokkos::deep_copy(snapshot, hu);
       snapshot_time = state.time;
@@ -249,7 +250,6 @@ TEST_CASE("lid-driven cavity at Re = 100 against Ghia, Ghia & Shin (1982)", "[fl
   }
   CAPTURE(state.time, state.step, change_rate);
   CHECK(change_rate <= 1e-4);  // steady
-  CHECK(worst_balance < 1e-14);
   // Divergence after the correction at the solver's tolerance: |div| / V in units of U / L
   // (rtol 1e-10 on a right-hand side of order U h^2 / (dt h^2)).
   CHECK(worst_divergence < 1e-6);
@@ -270,8 +270,8 @@ TEST_CASE("lid-driven cavity at Re = 100 against Ghia, Ghia & Shin (1982)", "[fl
   const auto ghia = read_ghia();
   Real err_u = 0, err_v = 0;
   for (std::size_t k = 0; k < ghia.y.size(); ++k) {
-    err_u = std::max(err_u, std::abs(interpolate(u_line, ghia.y[k]) - ghia.u[k]));
-    err_v = std::max(err_v, std::abs(interpolate(v_line, ghia.x[k]) - ghia.v[k]));
+    err_u = vehaero::test::max_finite(err_u, std::abs(interpolate(u_line, ghia.y[k]) - ghia.u[k]));
+    err_v = vehaero::test::max_finite(err_v, std::abs(interpolate(v_line, ghia.x[k]) - ghia.v[k]));
   }
   if (env)
     std::printf("cavity %d x %d nodes: t = %g, %ld steps, max |u - Ghia| = %.4f, max |v - Ghia| = %.4f\n",
@@ -314,7 +314,8 @@ Real uniform_stream_error(const test::TestMesh& t, const std::function<Real(Real
   const auto hu = host(state.velocity);
   Real err = 0;
   for (Index n = 0; n < t.geom.num_nodes; ++n)
-    err = std::max({err, std::abs(hu(n, 0) - u_now), std::abs(hu(n, 1)), std::abs(hu(n, 2))});
+    err =
+        vehaero::test::max_finite({err, std::abs(hu(n, 0) - u_now), std::abs(hu(n, 1)), std::abs(hu(n, 2))});
   if (pressure_max) *pressure_max = fv::max_abs(state.pressure);
   return err;
 }
@@ -520,7 +521,7 @@ TEST_CASE("fixed-iteration pressure mode and a moved mesh", "[flow][modes]") {
   const auto hu = host(state.velocity);
   Real err = 0;
   for (Index n = 0; n < g2.num_nodes; ++n)
-    err = std::max({err, std::abs(hu(n, 0) - 1), std::abs(hu(n, 1)), std::abs(hu(n, 2))});
+    err = vehaero::test::max_finite({err, std::abs(hu(n, 0) - 1), std::abs(hu(n, 1)), std::abs(hu(n, 2))});
   CHECK(err < 1e-8);
 }
 

@@ -10,6 +10,7 @@
 #include <cstdlib>
 
 #include "../fv/fv_test_meshes.hpp"
+#include "error_norms.hpp"
 #include "test_support.hpp"
 #include "vehaero/flow/incompressible_flow.hpp"
 #include "vehaero/fv/geometry.hpp"
@@ -74,7 +75,7 @@ Real worst_speed(const TruckCase& c, const FlowSettings& s, int steps) {
   Real worst = 0;
   for (int k = 0; k < steps; ++k) {
     solver.advance(state);
-    worst = std::max(worst, max_speed(state.velocity));
+    worst = vehaero::test::max_finite(worst, max_speed(state.velocity));
     if (!(worst < 1e6)) break;  // diverged: no need to run on
   }
   return worst;
@@ -121,7 +122,7 @@ TEST_CASE("the flux memory vanishes on orthogonal meshes and is validated", "[fl
   const auto ua = test::host(sa.velocity), ub = test::host(sb.velocity);
   Real diff = 0;
   for (Index n = 0; n < geometry.num_nodes; ++n)
-    for (int d = 0; d < 3; ++d) diff = std::max(diff, std::abs(ua(n, d) - ub(n, d)));
+    for (int d = 0; d < 3; ++d) diff = vehaero::test::max_finite(diff, std::abs(ua(n, d) - ub(n, d)));
   CHECK(diff == 0);
 
   auto bad = truck_settings();
@@ -155,7 +156,7 @@ TEST_CASE("diagnostic: the truck in a duct on tetrahedra, long run", "[.diagnost
     const auto r = solver.advance(state);
     iterations += r.pressure.iterations;
     const Real speed = max_speed(state.velocity);
-    worst = std::max(worst, speed);
+    worst = vehaero::test::max_finite(worst, speed);
     if (k % 25 == 0 || k == steps)
       std::printf("step %d t %.4f dt %.3e max|u| %.2f m/s, CG iterations %d, residual %.2e, div %.2e\n", k,
                   r.time, r.dt, speed, r.pressure.iterations, r.pressure.relative_residual, r.max_divergence);

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "../fv/fv_test_meshes.hpp"
+#include "error_norms.hpp"
 #include "vehaero/flow/pressure_poisson.hpp"
 #include "vehaero/mesh/distributed_mesh.hpp"
 #include "vehaero/mesh/halo_exchange.hpp"
@@ -72,8 +73,8 @@ TEST_CASE("distributed pressure solve matches the serial one", "[flow][poisson][
   Real err = 0, scale = 0;
   for (Index n = 0; n < local.num_nodes; ++n) {  // ghosts too: refreshed by solve()
     const Real s = hs(static_cast<Index>(dm.local_to_global[static_cast<std::size_t>(n)]));
-    err = std::max(err, std::abs(hp(n) - shift - s));
-    scale = std::max(scale, std::abs(s));
+    err = vehaero::test::max_finite(err, std::abs(hp(n) - shift - s));
+    scale = vehaero::test::max_finite(scale, std::abs(s));
   }
   // Both solves converge to 1e-13 relative residual; the block-Jacobi preconditioner changes
   // the iterates, not the solution: agreement to ~1e-10 of the solution's size.

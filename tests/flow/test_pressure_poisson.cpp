@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "../fv/fv_test_meshes.hpp"
+#include "error_norms.hpp"
 #include "vehaero/core/error.hpp"
 #include "vehaero/flow/pressure_poisson.hpp"
 #include "vehaero/fv/operators.hpp"
@@ -77,7 +78,8 @@ TEST_CASE("Dirichlet Poisson problem converges at second order on orthogonal mes
     const auto hp = host(p);
     Real err = 0;
     for (Index k = 0; k < t.geom.num_nodes; ++k)
-      err = std::max(err, std::abs(hp(k) - exact(t.mesh.points[static_cast<std::size_t>(k)])));
+      err =
+          vehaero::test::max_finite(err, std::abs(hp(k) - exact(t.mesh.points[static_cast<std::size_t>(k)])));
     errors.push_back(err);
   }
   CAPTURE(errors[0], errors[1], errors[2]);
@@ -118,7 +120,8 @@ TEST_CASE("pure Neumann Poisson problem: null space and reference node", "[flow]
     const Real shift = (mean_exact - mean_num) / t.geom.num_nodes;
     Real err = 0;
     for (Index k = 0; k < t.geom.num_nodes; ++k)
-      err = std::max(err, std::abs(hp(k) + shift - exact(t.mesh.points[static_cast<std::size_t>(k)])));
+      err = vehaero::test::max_finite(
+          err, std::abs(hp(k) + shift - exact(t.mesh.points[static_cast<std::size_t>(k)])));
     errors.push_back(err);
   }
   CAPTURE(errors[0], errors[1]);
@@ -195,6 +198,6 @@ TEST_CASE("re-assembly after the nodes move", "[flow][poisson]") {
   solver.solve(lap, p);
   hp = host(p);
   Real err = 0;
-  for (Index n = 0; n < g2.num_nodes; ++n) err = std::max(err, std::abs(hp(n) - hpl(n)));
+  for (Index n = 0; n < g2.num_nodes; ++n) err = vehaero::test::max_finite(err, std::abs(hp(n) - hpl(n)));
   CHECK(err < 1e-9);
 }

@@ -3,7 +3,20 @@
 if(TARGET vehaero-flow)
   add_executable(flow_app_compare_csv compare_csv.cpp)
   target_link_libraries(flow_app_compare_csv PRIVATE vehaero::vehaero)
+  target_include_directories(flow_app_compare_csv PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../support)
   vehaero_target_warnings(flow_app_compare_csv)
+
+  # The comparison itself fails on a NaN (a diverged run must not compare as equal).
+  add_test(NAME flow_app_compare_csv_fails_on_nan
+           COMMAND ${CMAKE_CURRENT_BINARY_DIR}/flow_app_compare_csv ${CMAKE_CURRENT_SOURCE_DIR}/data/profile.csv
+                   ${CMAKE_CURRENT_SOURCE_DIR}/data/profile_nan.csv 1e-3)
+  set_tests_properties(flow_app_compare_csv_fails_on_nan PROPERTIES
+                       PASS_REGULAR_EXPRESSION "largest relative difference inf \\(column u\\)")
+  add_test(NAME flow_app_compare_csv_nan_reference
+           COMMAND ${CMAKE_CURRENT_BINARY_DIR}/flow_app_compare_csv ${CMAKE_CURRENT_SOURCE_DIR}/data/profile_nan.csv
+                   ${CMAKE_CURRENT_SOURCE_DIR}/data/profile.csv 1e-3)
+  set_tests_properties(flow_app_compare_csv_nan_reference PROPERTIES
+                       PASS_REGULAR_EXPRESSION "largest relative difference inf \\(column u\\)")
 
   set(script ${PROJECT_SOURCE_DIR}/tests/support/run_app.cmake)
   set(case ${CMAKE_CURRENT_SOURCE_DIR}/tiny_cavity.toml)
@@ -145,13 +158,15 @@ if(TARGET vehaero-flow)
   add_test(NAME flow_app_les
            COMMAND ${CMAKE_COMMAND} -DAPP=$<TARGET_FILE:vehaero-flow> "-DARGS=${les_case}|--output-dir|${CMAKE_CURRENT_BINARY_DIR}/les1"
                    "-DEXPECT=LES closure: smagorinsky@@100 steps to t" -DOUTPUT_DIR=${CMAKE_CURRENT_BINARY_DIR}/les1
-                   "-DOUTPUT_FILES=fields.cgns|history.csv" -P ${script})
+                   "-DOUTPUT_FILES=fields.cgns|history.csv" "-DOUTPUT_NAMES=fields.cgns:EddyViscosity,VelocityX,Pressure"
+                   -P ${script})
   add_test(NAME flow_app_les_np2
            COMMAND ${CMAKE_COMMAND} -DAPP=$<TARGET_FILE:vehaero-flow>
                    "-DLAUNCHER=${MPIEXEC_EXECUTABLE}|${MPIEXEC_NUMPROC_FLAG}|2"
                    "-DARGS=${les_case}|--output-dir|${CMAKE_CURRENT_BINARY_DIR}/les2"
                    "-DEXPECT=LES closure: smagorinsky@@100 steps to t" -DOUTPUT_DIR=${CMAKE_CURRENT_BINARY_DIR}/les2
-                   "-DOUTPUT_FILES=fields.cgns|history.csv" -P ${script})
+                   "-DOUTPUT_FILES=fields.cgns|history.csv" "-DOUTPUT_NAMES=fields.cgns:EddyViscosity,VelocityX,Pressure"
+                   -P ${script})
   set_tests_properties(flow_app_les flow_app_les_np2 PROPERTIES ENVIRONMENT "${VEHAERO_MPI_ENV}" LABELS "integration")
   set_tests_properties(flow_app_les_np2 PROPERTIES PROCESSORS 2)
 endif()

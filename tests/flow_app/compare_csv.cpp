@@ -1,13 +1,15 @@
 // compare_csv A.csv B.csv RTOL: exit 0 when both files have the same columns and rows and every
 // value agrees to RTOL relative to the largest magnitude of its column in A (the column's scale:
 // a profile passes through zero at the walls, where a pointwise relative error means nothing).
-// Prints the worst column and its difference. Used by the vehaero-flow app tests.
+// A NaN or Inf anywhere fails. Prints the worst column and its difference. Used by the vehaero-flow app
+// tests.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <exception>
 #include <string>
 
+#include "error_norms.hpp"
 #include "vehaero/io/csv_writer.hpp"
 
 int main(int argc, char** argv) {
@@ -29,10 +31,12 @@ int main(int argc, char** argv) {
     for (std::size_t c = 0; c < a.columns.size(); ++c) {
       double scale = 0, diff = 0;
       for (std::size_t r = 0; r < a.rows.size(); ++r) {
-        scale = std::max(scale, std::abs(a.rows[r][c]));
-        diff = std::max(diff, std::abs(a.rows[r][c] - b.rows[r][c]));
+        scale = vehaero::test::max_finite(scale, std::abs(a.rows[r][c]));
+        diff = vehaero::test::max_finite(diff, std::abs(a.rows[r][c] - b.rows[r][c]));
       }
-      const double rel = scale > 0 ? diff / scale : diff;
+      // A NaN or Inf in either file makes the column's difference infinite (inf/inf would be NaN,
+      // which no comparison catches).
+      const double rel = std::isfinite(diff) ? (scale > 0 ? diff / scale : diff) : HUGE_VAL;
       if (rel >= worst) worst = rel, worst_column = a.columns[c];
     }
     std::printf("compare_csv: largest relative difference %.3e (column %s), tolerance %.1e\n", worst,

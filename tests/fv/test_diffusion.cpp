@@ -7,6 +7,7 @@
 #include <cstdio>
 
 #include "../mesh/mesh_test_helpers.hpp"
+#include "error_norms.hpp"
 #include "fv_test_meshes.hpp"
 #include "vehaero/core/error.hpp"
 #include "vehaero/flow/incompressible_flow.hpp"
@@ -55,7 +56,8 @@ Real worst_error(const test::TestMesh& t, const fv::ScalarField& lap, Real exact
   const auto hl = host(lap), hv = host(t.geom.volume);
   Real err = 0;
   for (Index n = 0; n < t.geom.num_nodes; ++n)
-    if (use[static_cast<std::size_t>(n)]) err = std::max(err, std::abs(hl(n) / hv(n) - exact));
+    if (use[static_cast<std::size_t>(n)])
+      err = vehaero::test::max_finite(err, std::abs(hl(n) / hv(n) - exact));
   return err;
 }
 
@@ -79,7 +81,7 @@ TEST_CASE("dual-face moments: zero on uniform boxes, exact first moments on pert
     for (std::size_t e = 0; e < dual.edges.size(); ++e)
       if (!t.on_boundary[static_cast<std::size_t>(dual.edges[e][0])] &&
           !t.on_boundary[static_cast<std::size_t>(dual.edges[e][1])])
-        worst = std::max(worst, dual.edge_moment[e].cwiseAbs().maxCoeff());
+        worst = vehaero::test::max_finite(worst, dual.edge_moment[e].cwiseAbs().maxCoeff());
     // Round-off of moments of size area x spacing ~ 0.1 x 0.3.
     CHECK(worst < 1e-16);
   }
@@ -118,8 +120,9 @@ TEST_CASE("dual-face moments: zero on uniform boxes, exact first moments on pert
     for (Index n = 0; n < m.num_nodes(); ++n)
       if (interior[static_cast<std::size_t>(n)]) {
         const Real v = dual.volume[static_cast<std::size_t>(n)];
-        err = std::max(err, std::abs(div[static_cast<std::size_t>(n)] / v - G.trace()));
-        err_plain = std::max(err_plain, std::abs(plain[static_cast<std::size_t>(n)] / v - G.trace()));
+        err = vehaero::test::max_finite(err, std::abs(div[static_cast<std::size_t>(n)] / v - G.trace()));
+        err_plain = vehaero::test::max_finite(err_plain,
+                                              std::abs(plain[static_cast<std::size_t>(n)] / v - G.trace()));
       }
     CAPTURE(err, err_plain);
     CHECK(err < 1e-11);  // round-off of fluxes ~ h^2 over volumes ~ h^3
@@ -285,7 +288,7 @@ TEST_CASE("Poiseuille channel on a perturbed mesh with and without the moments",
                   moments ? "on " : "off", c, err[c] / 1.5, x[0], x[1], x[2]);
     }
     u_error[moments] = err[0] / 1.5;
-    worst[moments] = std::max({err[0], err[1], err[2]}) / 1.5;
+    worst[moments] = vehaero::test::max_finite({err[0], err[1], err[2]}) / 1.5;
   }
   CAPTURE(u_error[0], u_error[1], worst[0], worst[1]);
   // Measured: u 1.40e-3 -> 1.33e-3, but the largest error is in v (1.49e-3 -> 1.48e-3), which

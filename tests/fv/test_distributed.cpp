@@ -5,6 +5,7 @@
 #include <catch2/generators/catch_generators.hpp>
 #include <cmath>
 
+#include "error_norms.hpp"
 #include "fv_test_meshes.hpp"
 #include "vehaero/fv/halo.hpp"
 #include "vehaero/fv/operators.hpp"
@@ -74,10 +75,10 @@ TEST_CASE("fv operators on a distributed mesh match the serial ones at owned nod
   for (Index n = 0; n < local.num_owned; ++n) {
     const auto k = static_cast<Index>(dm.local_to_global[static_cast<std::size_t>(n)]);
     for (int d = 0; d < 3; ++d) {
-      err = std::max(err, std::abs(hgr(n, d) - hgr_g(k, d)));
-      err = std::max(err, std::abs(hgg(n, d) - hgg_g(k, d)));
+      err = vehaero::test::max_finite(err, std::abs(hgr(n, d) - hgr_g(k, d)));
+      err = vehaero::test::max_finite(err, std::abs(hgg(n, d) - hgg_g(k, d)));
     }
-    err = std::max(err, std::abs(hl(n) - hl_g(k)));
+    err = vehaero::test::max_finite(err, std::abs(hl(n) - hl_g(k)));
   }
   // Same formulas, sums in another order: round-off of O(1) gradients and O(h) integrated
   // Laplacians.

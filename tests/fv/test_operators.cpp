@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "error_message.hpp"
+#include "error_norms.hpp"
 #include "fv_test_meshes.hpp"
 #include "vehaero/core/error.hpp"
 #include "vehaero/fv/edge_loop.hpp"
@@ -53,7 +54,7 @@ TEST_CASE("least-squares gradient is exact for linear fields at every node", "[f
   const auto h = host(grad);
   Real err = 0;
   for (Index n = 0; n < t.geom.num_nodes; ++n)
-    for (int d = 0; d < 3; ++d) err = std::max(err, std::abs(h(n, d) - kLinearGradient[d]));
+    for (int d = 0; d < 3; ++d) err = vehaero::test::max_finite(err, std::abs(h(n, d) - kLinearGradient[d]));
   // The normal equations are solved by an explicit inverse of a well-conditioned 3x3 matrix:
   // round-off only (|grad| = 3.6).
   CHECK(err < 1e-12);
@@ -66,9 +67,9 @@ TEST_CASE("least-squares gradient is exact for linear fields at every node", "[f
   Real erru = 0;
   for (Index n = 0; n < t.geom.num_nodes; ++n)
     for (int d = 0; d < 3; ++d) {
-      erru = std::max(erru, std::abs(hu(n, 0, d) - kLinearGradient[d]));
-      erru = std::max(erru, std::abs(hu(n, 1, d) - 2 * kLinearGradient[d]));
-      erru = std::max(erru, std::abs(hu(n, 2, d) - (d == 2 ? 1.0 : 0.0)));
+      erru = vehaero::test::max_finite(erru, std::abs(hu(n, 0, d) - kLinearGradient[d]));
+      erru = vehaero::test::max_finite(erru, std::abs(hu(n, 1, d) - 2 * kLinearGradient[d]));
+      erru = vehaero::test::max_finite(erru, std::abs(hu(n, 2, d) - (d == 2 ? 1.0 : 0.0)));
     }
   CHECK(erru < 1e-12);
 }
@@ -124,7 +125,8 @@ TEST_CASE("divergence of edge fluxes is conservative and exact for linear veloci
     const auto hd = host(div), hv = host(t.geom.volume);
     Real err = 0;
     for (Index n = 0; n < t.geom.num_nodes; ++n)
-      if (!t.on_boundary[static_cast<std::size_t>(n)]) err = std::max(err, std::abs(hd(n) / hv(n) - 6.0));
+      if (!t.on_boundary[static_cast<std::size_t>(n)])
+        err = vehaero::test::max_finite(err, std::abs(hd(n) / hv(n) - 6.0));
     CHECK(err < 1e-11);
   }
 }
@@ -145,7 +147,8 @@ TEST_CASE("Laplacian with non-orthogonal correction", "[fv][laplacian]") {
     const auto hl = host(lap), hv = host(t.geom.volume);
     Real err = 0;
     for (Index n = 0; n < t.geom.num_nodes; ++n)
-      if (!t.on_boundary[static_cast<std::size_t>(n)]) err = std::max(err, std::abs(hl(n)) / hv(n));
+      if (!t.on_boundary[static_cast<std::size_t>(n)])
+        err = vehaero::test::max_finite(err, std::abs(hl(n)) / hv(n));
     // Each face flux is exact (grad phi . A) and a closed dual cell has sum A = 0: round-off
     // of fluxes of size |grad phi| h^2 divided by h^3.
     CHECK(err < 1e-10);
@@ -156,7 +159,8 @@ TEST_CASE("Laplacian with non-orthogonal correction", "[fv][laplacian]") {
     const auto hl0 = host(lap);
     Real err0 = 0;
     for (Index n = 0; n < t.geom.num_nodes; ++n)
-      if (!t.on_boundary[static_cast<std::size_t>(n)]) err0 = std::max(err0, std::abs(hl0(n)) / hv(n));
+      if (!t.on_boundary[static_cast<std::size_t>(n)])
+        err0 = vehaero::test::max_finite(err0, std::abs(hl0(n)) / hv(n));
     CHECK(err0 > 0.1);
   }
   SECTION("a quadratic field on refined meshes") {
@@ -187,7 +191,8 @@ TEST_CASE("Laplacian with non-orthogonal correction", "[fv][laplacian]") {
       Real err = 0;
       for (Index k = 0; k < t.geom.num_nodes; ++k)
         if (!near[static_cast<std::size_t>(k)])
-          err = std::max(err, std::abs(hl(k) / hv(k) - exact(t.mesh.points[static_cast<std::size_t>(k)])));
+          err = vehaero::test::max_finite(
+              err, std::abs(hl(k) / hv(k) - exact(t.mesh.points[static_cast<std::size_t>(k)])));
       errors.push_back(err);
     }
     CAPTURE(errors[0], errors[1], errors[2]);
@@ -231,12 +236,12 @@ TEST_CASE("convection: conservation, central exactness and the upwind blend", "[
   const auto h = host(out), hc = host(out_c), hu = host(out_u), hv = host(t.geom.volume);
   Real blend = 0, upwind_effect = 0, central = 0;
   for (Index n = 0; n < t.geom.num_nodes; ++n) {
-    blend = std::max(blend, std::abs(h(n) - (0.95 * hc(n) + 0.05 * hu(n))));
-    upwind_effect = std::max(upwind_effect, std::abs(hu(n) - hc(n)));
+    blend = vehaero::test::max_finite(blend, std::abs(h(n) - (0.95 * hc(n) + 0.05 * hu(n))));
+    upwind_effect = vehaero::test::max_finite(upwind_effect, std::abs(hu(n) - hc(n)));
     // Central, constant velocity: (1/V) sum_j (c . A) phi_f = c . (Green-Gauss gradient).
     if (!t.on_boundary[static_cast<std::size_t>(n)] &&
         (elements == mesh::BoxElements::tetra || perturbation == 0.0))
-      central = std::max(central, std::abs(hc(n) / hv(n) - c.dot(kLinearGradient)));
+      central = vehaero::test::max_finite(central, std::abs(hc(n) / hv(n) - c.dot(kLinearGradient)));
   }
   CHECK(blend < 1e-13);
   CHECK(upwind_effect > 1e-3);  // the upwind part does change the result (the test can fail)
@@ -250,8 +255,8 @@ TEST_CASE("convection: conservation, central exactness and the upwind blend", "[
   const auto hdiv = host(div);
   Real vec = 0;
   for (Index n = 0; n < t.geom.num_nodes; ++n) {
-    vec = std::max(vec, std::abs(hvo(n, 0) - h(n)));
-    vec = std::max(vec, std::abs(hvo(n, 2) - hdiv(n)));
+    vec = vehaero::test::max_finite(vec, std::abs(hvo(n, 0) - h(n)));
+    vec = vehaero::test::max_finite(vec, std::abs(hvo(n, 2) - hdiv(n)));
   }
   CHECK(vec < 1e-14);
 }
@@ -296,8 +301,8 @@ Real driver_defect(const fv::Geometry& g, const Out& out, Real prefill) {
       else
         got = h(n, c / 3, c % 3);
       const Real want = expected[static_cast<std::size_t>(n) * N + c];
-      defect = std::max(defect, std::abs(got - want));
-      scale = std::max(scale, std::abs(want));
+      defect = vehaero::test::max_finite(defect, std::abs(got - want));
+      scale = vehaero::test::max_finite(scale, std::abs(want));
     }
   return defect / scale;
 }
@@ -362,7 +367,7 @@ TEST_CASE("Kokkos gradients match the serial reference operators of the mesh mod
   Real err = 0;
   for (Index n = 0; n < t.geom.num_nodes; ++n)
     for (int d = 0; d < 3; ++d)
-      err = std::max(err, std::abs(h(n, d) - gg_ref[static_cast<std::size_t>(n)][d]));
+      err = vehaero::test::max_finite(err, std::abs(h(n, d) - gg_ref[static_cast<std::size_t>(n)][d]));
   CHECK(err < 1e-11);
 
   const mesh::LeastSquaresGradient ls_ref(t.mesh.points, dual.edges);
@@ -371,6 +376,7 @@ TEST_CASE("Kokkos gradients match the serial reference operators of the mesh mod
   h = host(grad);
   err = 0;
   for (Index n = 0; n < t.geom.num_nodes; ++n)
-    for (int d = 0; d < 3; ++d) err = std::max(err, std::abs(h(n, d) - ls[static_cast<std::size_t>(n)][d]));
+    for (int d = 0; d < 3; ++d)
+      err = vehaero::test::max_finite(err, std::abs(h(n, d) - ls[static_cast<std::size_t>(n)][d]));
   CHECK(err < 1e-11);
 }

@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "error_message.hpp"
+#include "error_norms.hpp"
 #include "vehaero/aero/traversing_gust.hpp"
 
 using namespace vehaero;
@@ -73,7 +74,7 @@ TEST_CASE("traversing gust: non-inertial frame at 25.1 m/s: the front moves down
     Real worst = 0;
     for (Real t : {0.0, 0.25, 1.0, 2.0, 3.7, 5.0}) {
       const Real exact = 120.0 - (X0 + kSpeed * t);  // X_front - X_cg(t)
-      worst = std::max(worst, std::abs(xf(t) - exact));
+      worst = vehaero::test::max_finite(worst, std::abs(xf(t) - exact));
     }
     INFO("ramp " << ramp << ": worst |x_f - (X_front - X_cg)| = " << worst << " m");
     // Measured: 2.8e-14 m (sharp step) and 1.4e-14 m (ramped): the ulp of X_cg + x near 100 m.

@@ -12,6 +12,7 @@
 
 #include <Eigen/Geometry>
 
+#include "error_norms.hpp"
 #include "vehaero/core/error.hpp"
 #include "vehaero/core/log.hpp"
 #include "vehaero/core/parallel.hpp"
@@ -273,8 +274,8 @@ TEST_CASE("timing: 1 M points against about 50 k triangles", "[.][timing]") {
              query = std::chrono::duration<Real>(t3 - t2).count();
   Real max_error = 0.0;
   for (std::size_t k = 0; k < points.size(); ++k)
-    max_error =
-        std::max(max_error, std::abs(d[k] - box_surface_distance(points[k], Vec3::Zero(), Vec3::Ones())));
+    max_error = vehaero::test::max_finite(
+        max_error, std::abs(d[k] - box_surface_distance(points[k], Vec3::Zero(), Vec3::Ones())));
   vehaero::log::info(
       "wall distance: {} triangles (build {:.3f} s), {} points in {:.3f} s = {:.3f} us/point, max error "
       "{:.2e}",

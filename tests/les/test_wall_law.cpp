@@ -6,6 +6,7 @@
 #include <cmath>
 #include <vector>
 
+#include "error_norms.hpp"
 #include "vehaero/core/case_file.hpp"
 #include "vehaero/les/wall_law.hpp"
 

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 
+#include "error_norms.hpp"
 #include "vehaero/core/error.hpp"
 #include "vehaero/flow/case_settings.hpp"
 #include "vehaero/flow/incompressible_flow.hpp"
@@ -135,7 +136,7 @@ Real quadratic_error(mesh::BoxElements elements, Index n, Real grading = 1.0) {
     const Vec3 x = m.points[static_cast<std::size_t>(k)];
     if ((x.array() < margin).any() || (x.array() > 1 - margin).any()) continue;
     const Vec3 exact = qc.stress_divergence(x);
-    for (int c = 0; c < 3; ++c) err = std::max(err, std::abs(out(k, c) / vol(k) - exact[c]));
+    for (int c = 0; c < 3; ++c) err = vehaero::test::max_finite(err, std::abs(out(k, c) / vol(k) - exact[c]));
   }
   return err;
 }
@@ -282,7 +283,8 @@ TEST_CASE("LES model 'none' reproduces the laminar solver bit for bit", "[les_fl
   CHECK(fv::max_abs(with_none.subgrid_viscosity()) == 0.0);
   Real umax = 0;  // the flow has developed below the lid (not two fluids at rest)
   for (Index n = 0; n < g.num_nodes; ++n)
-    if (m.points[static_cast<std::size_t>(n)][1] < 0.99) umax = std::max(umax, std::abs(ua(n, 0)));
+    if (m.points[static_cast<std::size_t>(n)][1] < 0.99)
+      umax = vehaero::test::max_finite(umax, std::abs(ua(n, 0)));
   CHECK(umax > 0.05);
 }
 
@@ -336,9 +338,9 @@ TEST_CASE("Smagorinsky dissipates a Re 1600 Taylor-Green vortex faster than the 
   // dK/dt = -eps_resolved - eps_SGS says the extra decay of the LES run is the integral of the SGS
   // dissipation int 2 nu_SGS S:S over time, up to the change of the resolved dissipation between
   // the two (slightly different) flows. Measured: extra decay 2.472, int eps_SGS dt 2.413 (2.5 %).
-  // Tolerance 10 %: the discrete SGS power differs from int 2 nu_SGS S:S by ~2 % at this
-  // resolution (the test above: 3.1 % at 12^3, 0.75 % at 24^3), plus the change of the resolved
-  // dissipation between the two flows and the trapezoidal time quadrature of eps_SGS.
+  // Tolerance 5 %, twice the measured 2.5 %: the discrete SGS power differs from int 2 nu_SGS S:S by
+  // ~2 % at this resolution (the test above: 3.1 % at 12^3, 0.75 % at 24^3), plus the change of the
+  // resolved dissipation between the two flows and the trapezoidal time quadrature of eps_SGS.
   const TaylorGreenBox tg(16);
   const auto& g = tg.g;
   flow::FlowSettings s;
@@ -378,7 +380,7 @@ TEST_CASE("Smagorinsky dissipates a Re 1600 Taylor-Green vortex faster than the 
              << ", int eps_SGS dt " << sgs_work);
   CHECK(kb < ka);
   CHECK(extra > 0.01 * k0);
-  CHECK(std::abs(extra - sgs_work) < 0.1 * sgs_work);
+  CHECK(std::abs(extra - sgs_work) < 0.05 * sgs_work);
 }
 
 namespace {
@@ -411,7 +413,7 @@ struct CouetteBox {
     Real e = 0;
     for (Index n = 0; n < g.num_nodes; ++n) {
       const Vec3 ue = exact(m.points[static_cast<std::size_t>(n)]);
-      for (int c = 0; c < 3; ++c) e = std::max(e, std::abs(hu(n, c) - ue[c]));
+      for (int c = 0; c < 3; ++c) e = vehaero::test::max_finite(e, std::abs(hu(n, c) - ue[c]));
     }
     return e;
   }
@@ -472,14 +474,15 @@ TEST_CASE("Van Driest damping gets u_tau from the resolved walls (linear sublaye
   const Real u_tau = std::sqrt(cb.s.kinematic_viscosity * CouetteBox::U / CouetteBox::H);
   const auto& ut = solver.friction_velocity();
   Real err = 0;
-  for (const Real v : ut) err = std::max(err, std::abs(v - u_tau));
+  for (const Real v : ut) err = vehaero::test::max_finite(err, std::abs(v - u_tau));
   CHECK(err < 1e-12);
   // Damped: a wall node (y = 0) has nu_SGS = 0; the centre-line node is damped less.
   const auto hs = host(solver.subgrid_viscosity());
   CHECK(hs(0) == 0.0);
   Real centre = 0;
   for (Index n = 0; n < cb.g.num_nodes; ++n)
-    if (std::abs(cb.m.points[static_cast<std::size_t>(n)][1] - 0.5) < 1e-12) centre = std::max(centre, hs(n));
+    if (std::abs(cb.m.points[static_cast<std::size_t>(n)][1] - 0.5) < 1e-12)
+      centre = vehaero::test::max_finite(centre, hs(n));
   CHECK(centre > 0);
 }
 
@@ -498,7 +501,9 @@ TEST_CASE("Spalding wall model: Couette flow in the viscous sublayer stays the e
   for (int step = 0; step < 40; ++step) solver.advance(st);
   const Real err = cb.max_error(st.velocity);
   WARN("wall-modelled Couette after 40 steps (t = " << st.time << "): max profile error " << err);
-  CHECK(err < 1e-4);  // the law's 4e-6 relative departure from u+ = y+ over the whole profile
+  // Measured 1.1e-6 of U; the bound is the law's 4e-6 relative departure from u+ = y+ at y+ = 0.4,
+  // which sets the modelled stress and so the whole profile.
+  CHECK(err < 4e-6);
 
   // The wall nodes are not held: without the lid's shear coming through the wall model, a wall at
   // rest under a uniform stream lets the wall nodes slip (their tangential velocity is free).
@@ -517,8 +522,8 @@ TEST_CASE("Spalding wall model: Couette flow in the viscous sublayer stays the e
   for (Index n = 0; n < slab.g.num_nodes; ++n) {
     const Vec3 x = slab.m.points[static_cast<std::size_t>(n)];
     if (x[1] == 0 && x[0] > 0) {  // wall nodes off the inlet
-      wall_u = std::max(wall_u, std::abs(hu(n, 0)));
-      wall_v = std::max(wall_v, std::abs(hu(n, 1)));
+      wall_u = vehaero::test::max_finite(wall_u, std::abs(hu(n, 0)));
+      wall_v = vehaero::test::max_finite(wall_v, std::abs(hu(n, 1)));
     }
   }
   CHECK(wall_u > 0.5);                               // slipping, slowed by the log-law stress only
@@ -631,8 +636,8 @@ TEST_CASE("Van Driest on a periodic channel (folded mesh): nu_SGS = (C f_d Delta
     const Real y = folded.points[static_cast<std::size_t>(n)][1];
     const Real fd = les::van_driest_damping(std::min(y, H - y) * u_tau / nu);
     const Real expected = std::pow(C * fd * std::cbrt(vol(n)), 2) * U / H;
-    err = std::max(err, std::abs(hs(n) - expected));
-    peak = std::max(peak, expected);
+    err = vehaero::test::max_finite(err, std::abs(hs(n) - expected));
+    peak = vehaero::test::max_finite(peak, expected);
     CHECK(std::abs(solver.friction_velocity()[static_cast<std::size_t>(n)] - u_tau) < 1e-12);
   }
   CHECK(peak > 0);

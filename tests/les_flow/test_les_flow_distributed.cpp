@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "../fv/fv_test_meshes.hpp"
+#include "error_norms.hpp"
 #include "vehaero/core/case_file.hpp"
 #include "vehaero/flow/incompressible_flow.hpp"
 #include "vehaero/les/subgrid_model.hpp"
@@ -75,11 +76,12 @@ TEST_CASE("Smagorinsky + Van Driest cavity with a wall-modelled floor on 1 and 2
   Real err = 0, err_nu = 0, err_ut = 0, nu_max = 0, ut_max = 0;
   for (Index n = 0; n < local.num_nodes; ++n) {  // ghosts included
     const auto g = static_cast<Index>(dm.local_to_global[static_cast<std::size_t>(n)]);
-    for (int c = 0; c < 3; ++c) err = std::max(err, std::abs(hp(n, c) - hs(g, c)));
-    err_nu = std::max(err_nu, std::abs(np(n) - ns(g)));
-    nu_max = std::max(nu_max, ns(g));
-    err_ut = std::max(err_ut, std::abs(up[static_cast<std::size_t>(n)] - us[static_cast<std::size_t>(g)]));
-    ut_max = std::max(ut_max, us[static_cast<std::size_t>(g)]);
+    for (int c = 0; c < 3; ++c) err = vehaero::test::max_finite(err, std::abs(hp(n, c) - hs(g, c)));
+    err_nu = vehaero::test::max_finite(err_nu, std::abs(np(n) - ns(g)));
+    nu_max = vehaero::test::max_finite(nu_max, ns(g));
+    err_ut = vehaero::test::max_finite(
+        err_ut, std::abs(up[static_cast<std::size_t>(n)] - us[static_cast<std::size_t>(g)]));
+    ut_max = vehaero::test::max_finite(ut_max, us[static_cast<std::size_t>(g)]);
   }
   // The flow solver's 1e-8 of the lid speed (tests/flow): both converged to 1e-12, differing by
   // the order of sums and the preconditioner.

@@ -8,6 +8,7 @@
 #include <cstdio>
 
 #include "../fv/fv_test_meshes.hpp"
+#include "error_norms.hpp"
 #include "vehaero/core/error.hpp"
 #include "vehaero/flow/case_settings.hpp"
 #include "vehaero/flow/incompressible_flow.hpp"
@@ -138,7 +139,7 @@ FrontRun run_front(const fv::ConvectionSettings& convection, Real upwind_fractio
   FrontRun out{hu(0, 1), hu(0, 1), {}};
   for (Index k = 0; k < geom.num_nodes; ++k) {
     out.v_min = std::min(out.v_min, hu(k, 1));
-    out.v_max = std::max(out.v_max, hu(k, 1));
+    out.v_max = vehaero::test::max_finite(out.v_max, hu(k, 1));
     out.v.push_back(hu(k, 1));
   }
   return out;
@@ -160,7 +161,9 @@ TEST_CASE("the flow solver convects a lateral-velocity front without overshoot i
   UNSCOPED_INFO("central + 5 % upwind: v in [" << c.v_min << ", " << c.v_max << "]; limited: [" << l.v_min
                                                << ", " << l.v_max << "]");
   const Real jump = 0.2;
-  CHECK(std::max(c.v_max - jump, -c.v_min) > 0.01 * jump);
+  // Measured: central + 5 % upwind overshoots by 20 % and undershoots by 25 % of the jump; the
+  // limited scheme by 0.47 % and 0.53 % (bounds 1 %, 2x).
+  CHECK(std::max(c.v_max - jump, -c.v_min) > 0.1 * jump);
   CHECK(l.v_max - jump <= 0.01 * jump);
   CHECK(-l.v_min <= 0.01 * jump);
 

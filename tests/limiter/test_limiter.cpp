@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "../fv/fv_test_meshes.hpp"
+#include "error_norms.hpp"
 #include "vehaero/core/error.hpp"
 #include "vehaero/fv/edge_loop.hpp"
 #include "vehaero/fv/operators.hpp"
@@ -95,7 +96,7 @@ struct Advection {
     const auto hr = host(rate);
     const auto hv = host(g.volume);
     Real worst = 0;
-    for (Index n = 0; n < nn; ++n) worst = std::max(worst, hr(n) / hv(n));
+    for (Index n = 0; n < nn; ++n) worst = vehaero::test::max_finite(worst, hr(n) / hv(n));
     dt = 0.4 / worst;
   }
 
@@ -164,7 +165,7 @@ Extrema extrema(const fv::ScalarField& phi) {
   Extrema e{h(0), h(0)};
   for (std::size_t n = 0; n < h.extent(0); ++n) {
     e.lo = std::min(e.lo, h(n));
-    e.hi = std::max(e.hi, h(n));
+    e.hi = vehaero::test::max_finite(e.hi, h(n));
   }
   return e;
 }
@@ -204,7 +205,7 @@ TEST_CASE("the kappa reconstruction is exact and the limiter is 1 for linear fie
     for (Index e = 0; e < g.num_edges; ++e) {
       const Vec3 xi = t.mesh.points[static_cast<std::size_t>(hi(e))];
       const Vec3 mid = xi + 0.5 * Vec3(hd(e, 0), hd(e, 1), hd(e, 2));
-      worst = std::max(worst, std::abs(hf(e) - amplitude * linear(mid)));
+      worst = vehaero::test::max_finite(worst, std::abs(hf(e) - amplitude * linear(mid)));
     }
     CHECK(worst < 1e-10 * amplitude);
   }

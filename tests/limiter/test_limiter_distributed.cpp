@@ -10,6 +10,7 @@
 
 #include "../flow/serial_vs_partitioned.hpp"
 #include "../fv/fv_test_meshes.hpp"
+#include "error_norms.hpp"
 #include "vehaero/flow/incompressible_flow.hpp"
 #include "vehaero/fv/operators.hpp"
 #include "vehaero/fv/reconstruction.hpp"
@@ -32,7 +33,8 @@ Real plane_asymmetry(const test::TestMesh& mesh, const fv::VectorField& velocity
   Real worst = 0;
   for (const auto& [xy, nodes] : column) {
     REQUIRE(nodes.size() == 2);
-    for (int c = 0; c < 2; ++c) worst = std::max(worst, std::abs(hu(nodes[0], c) - hu(nodes[1], c)));
+    for (int c = 0; c < 2; ++c)
+      worst = vehaero::test::max_finite(worst, std::abs(hu(nodes[0], c) - hu(nodes[1], c)));
   }
   return worst;
 }
@@ -59,7 +61,7 @@ TEST_CASE("limited convection on 1 and 2 ranks agrees with the serial solver", "
   Real scheme_difference = 0;
   for (Index n = 0; n < global.geom.num_nodes; ++n)
     for (int c = 0; c < 3; ++c)
-      scheme_difference = std::max(scheme_difference, std::abs(ho(n, c) - hs(n, c)));
+      scheme_difference = vehaero::test::max_finite(scheme_difference, std::abs(ho(n, c) - hs(n, c)));
   CHECK(scheme_difference > 1e-4);
   // ... and the limiter does act on this flow (so its ghost refresh matters).
   auto grad = fv::make_tensor("grad", global.geom.num_nodes);

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "error_norms.hpp"
 #include "vehaero/mesh/box.hpp"
 #include "vehaero/mesh/dual_geometry.hpp"
 
@@ -18,7 +19,8 @@ inline Real worst_closure(const DualGeometry& dual) {
   std::vector<Real> scale;
   const std::vector<Vec3> sum = dual_cell_closure(dual, &scale);
   Real worst = 0.0;
-  for (Index i = 0; i < dual.num_nodes(); ++i) worst = std::max(worst, sum[i].norm() / scale[i]);
+  for (Index i = 0; i < dual.num_nodes(); ++i)
+    worst = vehaero::test::max_finite(worst, sum[i].norm() / scale[i]);
   return worst;
 }
 

@@ -9,6 +9,7 @@
 
 #include <Eigen/Geometry>
 
+#include "error_norms.hpp"
 #include "mesh_test_helpers.hpp"
 #include "vehaero/core/error.hpp"
 #include "vehaero/mesh/gradient.hpp"
@@ -68,7 +69,8 @@ TEST_CASE("least-squares gradient of a linear field is exact at every node", "[m
   const std::vector<Vec3> g = lsq(sample(mesh));
   INFO(kind_name(kind) << (perturbed ? " perturbed" : ""));
   Real worst = 0;
-  for (Index i = 0; i < mesh.num_nodes(); ++i) worst = std::max(worst, (g[i] - kGrad).norm() / kGrad.norm());
+  for (Index i = 0; i < mesh.num_nodes(); ++i)
+    worst = vehaero::test::max_finite(worst, (g[i] - kGrad).norm() / kGrad.norm());
   CHECK(worst < kExactTol);
 }
 
@@ -81,7 +83,8 @@ TEST_CASE("least-squares gradient is not exact for a quadratic field", "[mesh][g
   for (Index i = 0; i < mesh.num_nodes(); ++i) phi[i] = mesh.points[i].squaredNorm();
   const std::vector<Vec3> g = LeastSquaresGradient(mesh.points, dual.edges)(phi);
   Real worst = 0;
-  for (Index i = 0; i < mesh.num_nodes(); ++i) worst = std::max(worst, (g[i] - 2.0 * mesh.points[i]).norm());
+  for (Index i = 0; i < mesh.num_nodes(); ++i)
+    worst = vehaero::test::max_finite(worst, (g[i] - 2.0 * mesh.points[i]).norm());
   CHECK(worst > 1e-3);  // first order at boundary and distorted nodes
   CHECK(worst < 1.0);   // but a gradient, not noise: O(h) with h ~ 0.3
 }
@@ -107,7 +110,7 @@ TEST_CASE("Green-Gauss on the median dual is exact for linear fields on tetrahed
   SECTION("interior nodes") {
     Real worst = 0;
     for (Index i = 0; i < mesh.num_nodes(); ++i)
-      if (interior[i]) worst = std::max(worst, (g[i] - kGrad).norm() / kGrad.norm());
+      if (interior[i]) worst = vehaero::test::max_finite(worst, (g[i] - kGrad).norm() / kGrad.norm());
     CHECK(worst < kExactTol);
   }
   SECTION("boundary nodes: exact with the boundary value (6 phi_a + phi_b + phi_c) / 8") {
@@ -121,8 +124,8 @@ TEST_CASE("Green-Gauss on the median dual is exact for linear fields on tetrahed
     for (Index i = 0; i < mesh.num_nodes(); ++i) {
       if (interior[i]) continue;
       const Vec3 corrected = g[i] + (closed_b[i] - nodal_b[i]) / dual.volume[i];
-      worst_corrected = std::max(worst_corrected, (corrected - kGrad).norm() / kGrad.norm());
-      worst_plain = std::max(worst_plain, (g[i] - kGrad).norm() / kGrad.norm());
+      worst_corrected = vehaero::test::max_finite(worst_corrected, (corrected - kGrad).norm() / kGrad.norm());
+      worst_plain = vehaero::test::max_finite(worst_plain, (g[i] - kGrad).norm() / kGrad.norm());
     }
     CHECK(worst_corrected < kExactTol);
     CHECK(worst_plain > 0.1);  // the plain nodal boundary value is an O(1) error of the gradient
@@ -161,7 +164,7 @@ TEST_CASE("Green-Gauss on hexahedra and prisms: exact on regular boxes only", "[
     const std::vector<Vec3> g = green_gauss_gradient(dual, sample(m));
     Real worst = 0;
     for (Index i = 0; i < m.num_nodes(); ++i)
-      if (interior[i]) worst = std::max(worst, (g[i] - kGrad).norm() / kGrad.norm());
+      if (interior[i]) worst = vehaero::test::max_finite(worst, (g[i] - kGrad).norm() / kGrad.norm());
     return worst;
   };
   INFO(kind_name(kind));

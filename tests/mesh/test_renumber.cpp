@@ -7,6 +7,7 @@
 #include <numeric>
 #include <random>
 
+#include "error_norms.hpp"
 #include "vehaero/core/error.hpp"
 #include "vehaero/mesh/box.hpp"
 #include "vehaero/mesh/dual_geometry.hpp"
@@ -66,7 +67,7 @@ TEST_CASE("renumbering moves the nodes and keeps the dual geometry node by node"
       REQUIRE(f >= 0);
       const Vec3 area =
           i < j ? b.edge_area[static_cast<std::size_t>(f)] : Vec3(-b.edge_area[static_cast<std::size_t>(f)]);
-      worst = std::max(worst, (area - a.edge_area[static_cast<std::size_t>(e)]).norm());
+      worst = vehaero::test::max_finite(worst, (area - a.edge_area[static_cast<std::size_t>(e)]).norm());
     }
     CHECK(worst < 1e-14);
     // The patches keep their faces and their nodes' new numbers.

@@ -14,6 +14,7 @@
 #include <catch2/matchers/catch_matchers_string.hpp>
 
 #include "error_message.hpp"
+#include "error_norms.hpp"
 #include "vehaero/core/case_file.hpp"
 #include "vehaero/mesh/box.hpp"
 #include "vehaero/mesh/dual_geometry.hpp"
@@ -122,15 +123,16 @@ TEST_CASE("blended yaw rotation of the truck mesh: rigid vehicle, fixed walls, v
     // The vehicle turns exactly rigidly: each node where the exact rotation puts it, to round-off
     // (|x| <= 8 m, a rotation costs a few ulps: 1e-14 m; 1e-13 m leaves a factor ~10).
     Real rigid_error = 0;
-    for (Index v : vehicle) rigid_error = std::max(rigid_error, (x[v] - rotated(m.points[v], psi)).norm());
+    for (Index v : vehicle)
+      rigid_error = vehaero::test::max_finite(rigid_error, (x[v] - rotated(m.points[v], psi)).norm());
     CHECK(rigid_error < 1e-13);
     // And so distances between vehicle nodes are preserved (to the same round-off).
     Real distance_error = 0;
     for (std::size_t i = 0; i < vehicle.size(); i += 7)
       for (std::size_t j = i + 1; j < vehicle.size(); j += 13)
-        distance_error =
-            std::max(distance_error, std::abs((x[vehicle[i]] - x[vehicle[j]]).norm() -
-                                              (m.points[vehicle[i]] - m.points[vehicle[j]]).norm()));
+        distance_error = vehaero::test::max_finite(
+            distance_error, std::abs((x[vehicle[i]] - x[vehicle[j]]).norm() -
+                                     (m.points[vehicle[i]] - m.points[vehicle[j]]).norm()));
     CHECK(distance_error < 1e-13);
 
     // Far-field walls: not moved at all (w = 0 there, the node is copied).
@@ -179,8 +181,8 @@ TEST_CASE("blended yaw rotation velocity is the derivative of the positions", "[
   blend.positions(Attitude{psi - rate * dt}, xm);
   Real err = 0, vmax = 0;
   for (Index i = 0; i < m.num_nodes(); ++i) {
-    err = std::max(err, ((xp[i] - xm[i]) / (2 * dt) - v[i]).norm());
-    vmax = std::max(vmax, v[i].norm());
+    err = vehaero::test::max_finite(err, ((xp[i] - xm[i]) / (2 * dt) - v[i]).norm());
+    vmax = vehaero::test::max_finite(vmax, v[i].norm());
   }
   // Central difference: truncation ~ r rate^3 dt^2 (1e-12), round-off ~ eps |x| / dt ~ 1e-8 m/s.
   CHECK(err < 1e-7);
@@ -223,8 +225,8 @@ TEST_CASE("key frames reproduce the deformation at the frames and stay within r 
     if (m.element_type(e) == mesh::ElementType::pyramid5) {
       const Index apex = m.element(e)[4];
       for (Index v : m.element(e)) {
-        w_max[apex] = std::max(w_max[apex], blend.weights()[v]);
-        r_max[apex] = std::max(r_max[apex], horizontal_radius(m.points[v]));
+        w_max[apex] = vehaero::test::max_finite(w_max[apex], blend.weights()[v]);
+        r_max[apex] = vehaero::test::max_finite(r_max[apex], horizontal_radius(m.points[v]));
       }
     }
   for (const Real deg : {-13.75, -6.0, 1.25, 3.3, 8.75, 14.9}) {
@@ -239,10 +241,11 @@ TEST_CASE("key frames reproduce the deformation at the frames and stay within r 
       const Real delta = w_max[i] * h;
       const Real bound = s * (1 - s) * r_max[i] * delta * delta / 2 * (1 + h * h) + 1e-13;
       const Real error = (x[i] - exact[i]).norm();
-      worst_ratio = std::max(worst_ratio, std::isnan(error) ? 1e300 : error / bound);
+      worst_ratio = vehaero::test::max_finite(worst_ratio, std::isnan(error) ? 1e300 : error / bound);
     }
     CHECK(worst_ratio <= 1.0);
-    for (Index v : vehicle) vehicle_error = std::max(vehicle_error, (x[v] - exact[v]).norm());
+    for (Index v : vehicle)
+      vehicle_error = vehaero::test::max_finite(vehicle_error, (x[v] - exact[v]).norm());
     // The bound is attained at the vehicle's farthest node (to O(h^2)): the check is not loose.
     const Real vehicle_bound = s * (1 - s) * blend.r_vehicle() * h * h / 2;
     CHECK(vehicle_error <= vehicle_bound * (1 + h * h) + 1e-13);
@@ -253,9 +256,9 @@ TEST_CASE("key frames reproduce the deformation at the frames and stay within r 
     Real distance_error = 0;
     for (std::size_t a = 0; a < vehicle.size(); a += 5)
       for (std::size_t b = a + 1; b < vehicle.size(); b += 11)
-        distance_error =
-            std::max(distance_error, std::abs((x[vehicle[a]] - x[vehicle[b]]).norm() -
-                                              (m.points[vehicle[a]] - m.points[vehicle[b]]).norm()));
+        distance_error = vehaero::test::max_finite(
+            distance_error, std::abs((x[vehicle[a]] - x[vehicle[b]]).norm() -
+                                     (m.points[vehicle[a]] - m.points[vehicle[b]]).norm()));
     CHECK(distance_error <= 2 * (vehicle_bound * (1 + h * h) + 1e-13));
     // The interpolated mesh is valid too.
     const MovedMeshQuality q = assess_moved_mesh(m, x);
@@ -280,7 +283,7 @@ TEST_CASE("key frames: the interpolation error at the vehicle for frame spacings
     frames.positions(Attitude{yaw}, x);
     blend.positions(Attitude{yaw}, exact);
     Real error = 0;
-    for (Index v : vehicle) error = std::max(error, (x[v] - exact[v]).norm());
+    for (Index v : vehicle) error = vehaero::test::max_finite(error, (x[v] - exact[v]).norm());
     const Real bound = blend.r_vehicle() * h * h / 8;
     fmt::print(
         "key frames every {:.1f} deg: {} frames, {:.0f} B per node, vehicle error at mid-interval "
@@ -324,8 +327,8 @@ TEST_CASE("key-frame velocity is the slope of the interpolated positions", "[mot
   frames.positions(Attitude{yaw - rate * dt}, xm);
   Real err = 0, vmax = 0;
   for (Index i = 0; i < m.num_nodes(); ++i) {
-    err = std::max(err, ((xp[i] - xm[i]) / (2 * dt) - v[i]).norm());
-    vmax = std::max(vmax, v[i].norm());
+    err = vehaero::test::max_finite(err, ((xp[i] - xm[i]) / (2 * dt) - v[i]).norm());
+    vmax = vehaero::test::max_finite(vmax, v[i].norm());
   }
   // Linear within the interval: exact up to round-off eps |x| / dt ~ 1e-10 m/s.
   CHECK(err < 1e-9);

@@ -9,6 +9,7 @@
 #include <catch2/catch_test_macros.hpp>
 #include <cmath>
 
+#include "error_norms.hpp"
 #include "vehaero/flow/incompressible_flow.hpp"
 #include "vehaero/flow/partitioned_domain.hpp"
 #include "vehaero/mesh/truck_in_duct.hpp"
@@ -110,8 +111,8 @@ TEST_CASE("non-inertial frame = rigidly translating mesh in the inertial frame",
       dp = !(e <= dp) ? e : dp;
     }
     const Vec3 ff = frame.pressure_force(), fi = inertial.pressure_force();
-    df = std::max(df, (ff - fi).norm());
-    force_scale = std::max(force_scale, ff.norm());
+    df = vehaero::test::max_finite(df, (ff - fi).norm());
+    force_scale = vehaero::test::max_finite(force_scale, ff.norm());
   }
   du = comm.max(du);
   dp = comm.max(dp);

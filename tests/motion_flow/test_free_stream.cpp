@@ -5,6 +5,7 @@
 #include <catch2/catch_test_macros.hpp>
 #include <cmath>
 
+#include "error_norms.hpp"
 #include "moving_box.hpp"
 
 using namespace vehaero;
@@ -39,11 +40,12 @@ Deviation free_stream(mesh::BoxElements elements, std::array<Index, 3> cells, in
       const Real d = (Vec3(hu(n, 0), hu(n, 1), hu(n, 2)) - U).norm();
       du = !(d <= du) ? d : du;
       pmin = std::min(pmin, hp(n));
-      pmax = std::max(pmax, hp(n));
+      pmax = vehaero::test::max_finite(pmax, hp(n));
       if (std::isnan(hp(n))) pmax = std::numeric_limits<Real>::infinity();
     }
-    worst.velocity = std::max(worst.velocity, comm.max(du) / U.norm());
-    worst.pressure = std::max(worst.pressure, (comm.max(pmax) - comm.min(pmin)) / U.squaredNorm());
+    worst.velocity = vehaero::test::max_finite(worst.velocity, comm.max(du) / U.norm());
+    worst.pressure =
+        vehaero::test::max_finite(worst.pressure, (comm.max(pmax) - comm.min(pmin)) / U.squaredNorm());
   }
   return worst;
 }

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "error_norms.hpp"
 #include "moving_box.hpp"
 
 using namespace vehaero;
@@ -80,6 +81,6 @@ TEST_CASE("a restarted moving-mesh run equals the uninterrupted run bit for bit"
   // The test can fail: the mesh did move, so a restart that lost the positions would differ.
   Real moved = 0;
   for (std::size_t n = 0; n < a.mesh_positions.size(); ++n)
-    moved = std::max(moved, (a.mesh_positions[n] - whole.dm().mesh.points[n]).norm());
+    moved = vehaero::test::max_finite(moved, (a.mesh_positions[n] - whole.dm().mesh.points[n]).norm());
   CHECK(comm.max(moved) > 1e-3);
 }

@@ -22,6 +22,7 @@
 
 #include <Eigen/Geometry>
 
+#include "error_norms.hpp"
 #include "gcl_support.hpp"
 #include "vehaero/core/error.hpp"
 #include "vehaero/mesh/box.hpp"
@@ -221,7 +222,7 @@ TEST_CASE("swept volumes add up to the volume change of every dual cell (non-rig
       motion::net_swept_volume(dual, swept, net);
       residual.add(v_old, dual.volume, net, net.size(), kGclTolerance);
       for (std::size_t i = 0; i < net.size(); ++i)
-        max_swept = std::max(max_swept, std::abs(net[i]) / dual.volume[i]);
+        max_swept = vehaero::test::max_finite(max_swept, std::abs(net[i]) / dual.volume[i]);
       if (step % 20 == 1) {
         // The geometry at the new positions is the one build_dual_geometry gives, bit for bit;
         // the swept volumes are those of the brute-force Simpson evaluation, and the midpoint
@@ -231,7 +232,8 @@ TEST_CASE("swept volumes add up to the volume change of every dual cell (non-rig
         const SweptVolumes simpson = reference_swept(m.mesh, dual, x_old, x_new, Rule::simpson);
         Real worst = 0.0;
         for (std::size_t e = 0; e < simpson.edge.size(); ++e)
-          worst = std::max(worst, std::abs(simpson.edge[e] - swept.edge[e]) / dual.edge_area[e].norm());
+          worst = vehaero::test::max_finite(
+              worst, std::abs(simpson.edge[e] - swept.edge[e]) / dual.edge_area[e].norm());
         CHECK(worst <= 1e-13 * m.amplitude);
         const SweptVolumes mid = reference_swept(m.mesh, dual, x_old, x_new, Rule::midpoint);
         motion::net_swept_volume(dual, mid, net);

@@ -4,6 +4,7 @@
 #include <catch2/matchers/catch_matchers_string.hpp>
 #include <cmath>
 
+#include "error_norms.hpp"
 #include "vehaero/core/error.hpp"
 #include "vehaero/flow/case_settings.hpp"
 #include "vehaero/mesh/box.hpp"
@@ -64,10 +65,13 @@ velocity = [1, 0, 0]
   file.check_no_unknown_keys();
   flow::IncompressibleFlow solver(geom, settings);
   auto state = solver.make_state([](const Vec3&) { return Vec3::Zero(); });
-  for (int k = 0; k < 20; ++k) {
-    const auto r = solver.advance(state);
-    CHECK(std::abs(r.net_outflow) < 1e-14);
-  }
+  Real worst_divergence = 0;  // |div| / V after the correction, per dual cell
+  for (int k = 0; k < 20; ++k)
+    worst_divergence = vehaero::test::max_finite(worst_divergence, solver.advance(state).max_divergence);
+  // The flow stays one-dimensional, u(z), so the predicted fluxes carry no divergence and only
+  // round-off is left (measured 2.9e-16 1/s); a periodic pair that leaks shows far above 3e-15.
+  CAPTURE(worst_divergence);
+  CHECK(worst_divergence < 3e-15);
   // The periodic directions admit no variation: every node of a z level has the same velocity
   // (the lid drags the fluid along x; nothing varies along x or y on a periodic box).
   const auto hu = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), state.velocity);
@@ -75,11 +79,11 @@ velocity = [1, 0, 0]
   for (Index n = 0; n < geom.num_nodes; ++n)
     for (Index k = 0; k < geom.num_nodes; ++k)
       if (folded.points[static_cast<std::size_t>(n)][2] == folded.points[static_cast<std::size_t>(k)][2])
-        for (int c = 0; c < 3; ++c) spread = std::max(spread, std::abs(hu(n, c) - hu(k, c)));
+        for (int c = 0; c < 3; ++c) spread = vehaero::test::max_finite(spread, std::abs(hu(n, c) - hu(k, c)));
   for (Index n = 0; n < geom.num_nodes; ++n)
     if (folded.points[static_cast<std::size_t>(n)][2] > 0.99 &&
         folded.points[static_cast<std::size_t>(n)][2] < 1.01)
-      lid_drag = std::max(lid_drag, hu(n, 0));
+      lid_drag = vehaero::test::max_finite(lid_drag, hu(n, 0));
   CHECK(spread < 1e-10);
   CHECK(lid_drag == 1.0);
 }

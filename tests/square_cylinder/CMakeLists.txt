@@ -25,8 +25,13 @@ if(TARGET vehaero-flow AND VEHAERO_PYTHON3)
                    --reference ${PROJECT_SOURCE_DIR}/tests/data/reference/square_cylinder_benchmarks.csv
                    --case square_cylinder_Re100_Sohankar1998_beta0.05_uniform_TableIV_finest --tolerance 0.05
                    --plot ${work}/re100/history.png --summary ${work}/re100/summary.txt)
+  # "long" too: CTest runs a test's fixture set-up with it, so -LE long must leave this out as well.
   set_tests_properties(square_cylinder_re100_published PROPERTIES FIXTURES_REQUIRED square_cylinder_re100
-                       LABELS "validation")
+                       LABELS "validation;long")
+  # The statistics themselves on synthetic histories of known St, mean Cd and rms Cl.
+  add_test(NAME square_cylinder_force_analysis COMMAND ${VEHAERO_PYTHON3} ${examples}/analyse_forces.py --self-test)
+  set_tests_properties(square_cylinder_force_analysis PROPERTIES LABELS "analysis"
+                       PASS_REGULAR_EXPRESSION "self-test passed")
 
   # [output.forces] errors name the file, line and key; nothing is written.
   set(base "[mesh]\ngenerator = 'square_cylinder'\nupstream = 3.0\ndownstream = 4.0\nwidth = 5.0\n[mesh.spacing]\nnear = 0.5\nmargin_behind = 1.0\n[flow]\nkinematic_viscosity = 0.01\n")
@@ -48,7 +53,8 @@ if(TARGET vehaero-flow AND VEHAERO_PYTHON3)
            COMMAND ${CMAKE_COMMAND} -DAPP=$<TARGET_FILE:vehaero-flow> "-DARGS=${work}/short.toml|--output-dir|${work}/short"
                    "-DCASE_TEXT=${base}${bcs}[[flow.boundary]]\npatch = 'cylinder'\ntype = 'no_slip'\n${run}[output]\nhistory_interval = 1\n[output.forces]\nfile = 'forces.csv'\npatches = ['cylinder']\nreference_speed = 1.0\n"
                    -DCASE_FILE=${work}/short.toml "-DEXPECT=3 steps to t@@per step: closure"
-                   -DOUTPUT_DIR=${work}/short -DOUTPUT_FILES=forces.csv -P ${run_app})
+                   -DOUTPUT_DIR=${work}/short -DOUTPUT_FILES=forces.csv
+                   "-DOUTPUT_COLUMNS=forces.csv:step,time,Fx,Fy,Fz,Mx,My,Mz,Fx_pressure,Cx,Cy,Cz,CMx,CMy,CMz" -P ${run_app})
   set_tests_properties(square_cylinder_forces_unknown_patch square_cylinder_forces_wall_modelled
                        square_cylinder_forces_short_run PROPERTIES LABELS "integration" ENVIRONMENT "${VEHAERO_MPI_ENV}")
 endif()

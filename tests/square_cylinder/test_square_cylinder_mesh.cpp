@@ -15,6 +15,7 @@
 #include <catch2/matchers/catch_matchers_string.hpp>
 
 #include "error_message.hpp"
+#include "error_norms.hpp"
 #include "test_support.hpp"
 #include "vehaero/core/case_file.hpp"
 #include "vehaero/mesh/dual_geometry.hpp"
@@ -96,7 +97,8 @@ TEST_CASE("square cylinder mesh: volume, patch areas, closure", "[mesh][square_c
   std::vector<Real> scale;
   const auto closure = dual_cell_closure(g, &scale);
   Real worst = 0;
-  for (Index i = 0; i < g.num_nodes(); ++i) worst = std::max(worst, closure[i].norm() / scale[i]);
+  for (Index i = 0; i < g.num_nodes(); ++i)
+    worst = vehaero::test::max_finite(worst, closure[i].norm() / scale[i]);
   CHECK(worst < 1e-13);
 
   // The refinement box has the near spacing: the cylinder faces are grid lines and the cells
@@ -147,10 +149,10 @@ TEST_CASE("graded axis lines: breaks kept, wall spacing, smooth growth", "[mesh]
   for (std::size_t i = 0; i + 1 < v.size(); ++i) {
     REQUIRE(v[i + 1] > v[i]);
     if (v[i] >= 2 && v[i + 1] <= 7) {
-      largest_zone_cell = std::max(largest_zone_cell, v[i + 1] - v[i]);
+      largest_zone_cell = vehaero::test::max_finite(largest_zone_cell, v[i + 1] - v[i]);
       if (i + 2 < v.size() && v[i + 2] <= 7) {
         const Real r = (v[i + 2] - v[i + 1]) / (v[i + 1] - v[i]);
-        largest_ratio = std::max(largest_ratio, std::max(r, 1 / r));
+        largest_ratio = vehaero::test::max_finite(largest_ratio, std::max(r, 1 / r));
       }
     }
   }

@@ -8,8 +8,13 @@
 #         [-DOUTPUT_FILE=<must exist afterwards, with no temporary file beside it>]
 #         [-DOUTPUT_DIR=<dir, removed before the run>]
 #         [-DOUTPUT_FILES="f1|f2"  (must exist, non-empty, in OUTPUT_DIR, with no temporary file there)]
-#         [-DNO_OUTPUT=ON  (OUTPUT_DIR must not exist afterwards)] -P run_app.cmake
+#         [-DNO_OUTPUT=ON  (OUTPUT_DIR must not exist afterwards)]
+#         [-DOUTPUT_COLUMNS="f1.csv:c1,c2|f2.csv:c3"  (the CSV header, its first line not starting with #, in
+#          OUTPUT_DIR has these columns)]
+#         [-DOUTPUT_NAMES="f.cgns:EddyViscosity,Pressure"  (these names are stored in the file: a CGNS field
+#          or node name is plain text in its HDF5 object headers)] -P run_app.cmake
 # Arguments are separated by "|", patterns by "@@" (a "|" inside a pattern is an alternation).
+cmake_policy(SET CMP0057 NEW)  # if(... IN_LIST ...) in script mode
 string(REPLACE "|" ";" args "${ARGS}")
 string(REPLACE "|" ";" launcher "${LAUNCHER}")
 string(REPLACE "@@" ";" expect "${EXPECT}")
@@ -65,6 +70,40 @@ if(DEFINED OUTPUT_DIR)
     message(FATAL_ERROR "temporary files left: ${leftovers}")
   endif()
 endif()
+string(REPLACE "|" ";" column_specs "${OUTPUT_COLUMNS}")
+foreach(spec IN LISTS column_specs)
+  string(REPLACE ":" ";" parts "${spec}")
+  list(GET parts 0 name)
+  list(GET parts 1 wanted)
+  file(STRINGS "${OUTPUT_DIR}/${name}" lines)
+  set(header "")
+  foreach(line IN LISTS lines)
+    if(NOT line MATCHES "^#")
+      set(header "${line}")
+      break()
+    endif()
+  endforeach()
+  string(REPLACE "," ";" have "${header}")
+  string(REPLACE "," ";" wanted "${wanted}")
+  foreach(column IN LISTS wanted)
+    if(NOT column IN_LIST have)
+      message(FATAL_ERROR "${OUTPUT_DIR}/${name}: no column '${column}' in its header '${header}'")
+    endif()
+  endforeach()
+endforeach()
+string(REPLACE "|" ";" name_specs "${OUTPUT_NAMES}")
+foreach(spec IN LISTS name_specs)
+  string(REPLACE ":" ";" parts "${spec}")
+  list(GET parts 0 name)
+  list(GET parts 1 wanted)
+  string(REPLACE "," ";" wanted "${wanted}")
+  foreach(field IN LISTS wanted)
+    file(STRINGS "${OUTPUT_DIR}/${name}" found REGEX "${field}" LIMIT_COUNT 1)
+    if(NOT found)
+      message(FATAL_ERROR "${OUTPUT_DIR}/${name} holds no '${field}'")
+    endif()
+  endforeach()
+endforeach()
 if(NO_OUTPUT AND EXISTS "${OUTPUT_DIR}")
   message(FATAL_ERROR "${OUTPUT_DIR} was created by a run that should have failed before any output")
 endif()

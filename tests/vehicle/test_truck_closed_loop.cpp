@@ -4,6 +4,7 @@
 #include <catch2/catch_test_macros.hpp>
 #include <catch2/matchers/catch_matchers_floating_point.hpp>
 
+#include "error_norms.hpp"
 #include "vehicle_test_support.hpp"
 
 using namespace vehaero::vehicle;
@@ -23,12 +24,14 @@ TEST_CASE("the driver brings a laterally displaced truck back to the course", "[
   for (int i = 1; i <= 12000; ++i) {
     model.step(dt, {});
     const double t = i * dt, Y = model.state().Y;
-    if (t < 40) first_peak = std::max(first_peak, std::abs(Y));
-    if (t > 80) late_peak = std::max(late_peak, std::abs(Y));
+    if (t < 40) first_peak = vehaero::test::max_finite(first_peak, std::abs(Y));
+    if (t > 80) late_peak = vehaero::test::max_finite(late_peak, std::abs(Y));
     min_Y = std::min(min_Y, Y);
   }
   INFO("max |Y| in first 40 s " << first_peak << ", after 80 s " << late_peak << ", min Y " << min_Y);
-  CHECK(late_peak < 0.3 * first_peak);
+  // Measured 5.4e-4 m after 80 s (the closed loop's decay from 1 m); 4x that for small changes of
+  // the tyre or driver arithmetic. A driver that only halves the offset leaves ~0.1 m or more.
+  CHECK(late_peak < 2e-3);
   CHECK(min_Y < 0.5);  // it did move back towards Y = 0
   CHECK(std::abs(model.state().yaw) < 0.01);
 }

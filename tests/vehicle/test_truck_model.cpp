@@ -3,6 +3,7 @@
 #include <catch2/catch_test_macros.hpp>
 #include <catch2/matchers/catch_matchers_floating_point.hpp>
 
+#include "error_norms.hpp"
 #include "vehicle_test_support.hpp"
 
 using Catch::Matchers::WithinAbs;
@@ -41,11 +42,13 @@ TEST_CASE("linear tyres: steady turn matches the linear three-axle bicycle model
   const auto& s = model.state();
   INFO("V = " << s.V << " (linear " << ref(0) << "), r = " << s.yaw_rate << " (linear " << ref(1) << ")");
   // The nonlinear model differs from the linear one by O(delta^2, beta^2) ~ 2e-5 relative (cos, atan,
-  // the rotation of the front forces); the speed loop holds U = 25.1 exactly in the steady state.
-  CHECK_THAT(s.yaw_rate, WithinRel(ref(1), 1e-4));
-  CHECK_THAT(s.V / s.U, WithinRel(ref(0) / 25.1, 1e-4));
-  CHECK_THAT(s.U, WithinRel(25.1, 1e-9));
-  CHECK(std::abs(rep.yaw_acceleration) < 1e-9);
+  // the rotation of the front forces): measured 2.4e-6 in r and 1.9e-5 in V / U, bounds 4x and 2x
+  // that (the O(delta^2) estimate). The speed loop holds U = 25.1 exactly in the steady state, and
+  // the yaw acceleration is round-off (measured 7e-17 rad/s^2).
+  CHECK_THAT(s.yaw_rate, WithinRel(ref(1), 1e-5));
+  CHECK_THAT(s.V / s.U, WithinRel(ref(0) / 25.1, 4e-5));
+  CHECK_THAT(s.U, WithinRel(25.1, 1e-14));
+  CHECK(std::abs(rep.yaw_acceleration) < 1e-13);
   CHECK(rep.ay_body > 0.1);  // a real turn to the left
 }
 
@@ -97,7 +100,7 @@ TEST_CASE("a mirrored wind gives the mirrored response", "[vehicle]") {
     lb.moment.z() = -la.moment.z();
     a.step(0.005, la);
     b.step(0.005, lb);
-    max_Y = std::max(max_Y, std::abs(a.state().Y));
+    max_Y = vehaero::test::max_finite(max_Y, std::abs(a.state().Y));
   }
   REQUIRE(a.driver().active());  // the driver took part
   REQUIRE(max_Y > 0.5);
@@ -260,7 +263,7 @@ TEST_CASE("speed stays at 25.1 m/s through a crosswind gust", "[vehicle]") {
     // V_R = 35.5 m/s on 9.5 m^2), yaw moment 25 kN m, roll moment -20 kN m.
     const double g = (t > 0.5 && t < 3.5) ? std::pow(std::sin(M_PI * (t - 0.5) / 3.0), 2) : 0.0;
     model.step(0.004, loads(-3500 - 3500 * g, 14000 * g, 0, -20000 * g, 0, 25000 * g));
-    max_err = std::max(max_err, std::abs(model.state().U - 25.1));
+    max_err = vehaero::test::max_finite(max_err, std::abs(model.state().U - 25.1));
   }
   INFO("max |U - 25.1| = " << max_err);
   // PI loop at omega_n = 4 rad/s: a drag change d F reaches at most about dF / (4 e m) + the Vr term.

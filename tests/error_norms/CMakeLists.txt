@@ -1,0 +1,1 @@
+vehaero_add_test(test_error_norms SOURCES test_error_norms.cpp LABELS support)
