@@ -4,7 +4,10 @@
 //
 //   vehaero-mesh [--case mesh.toml] [--size S | --target-nodes N] [--elements tetra|hexa|mixed]
 //                [--output truck.cgns] [--partitions 2,16,128,1024] [--partition-method ptscotch]
-//                [--yaw DEG]
+//                [--yaw DEG] [--openfoam CASE_DIR]
+//
+// --openfoam writes the mesh also in OpenFOAM's polyMesh format into CASE_DIR/constant/polyMesh
+// (io/openfoam.hpp; the vehicle and the road as wall patches), for running the same cells there.
 //
 // --yaw moves the mesh to that yaw through the key frames of motion/mesh_deformation.hpp (range and
 // spacing from an optional [motion] table) and prints the quality of the moved mesh beside 0 degrees.
@@ -29,6 +32,7 @@
 #include "vehaero/core/parallel.hpp"
 #include "vehaero/core/timer.hpp"
 #include "vehaero/io/cgns.hpp"
+#include "vehaero/io/openfoam.hpp"
 #include "vehaero/mesh/dual_geometry.hpp"
 #include "vehaero/mesh/partition.hpp"
 #include "vehaero/mesh/quality.hpp"
@@ -47,7 +51,8 @@ constexpr double kPi = 3.14159265358979323846;
 struct Settings {
   mesh::TruckInDuctOptions mesh;
   Index target_nodes = 0;
-  std::string output;  // empty: do not write
+  std::string output;         // empty: do not write
+  std::string openfoam_case;  // --openfoam: also write constant/polyMesh there (empty: do not)
   std::vector<int> partitions;
   mesh::PartitionOptions partition;
   motion::MotionOptions motion;
@@ -159,6 +164,14 @@ void run(const Settings& s) {
     io::write_cgns_mesh(s.output, m);
   }
   if (!s.output.empty()) fmt::print("\nwrote {}\n", s.output);
+  if (!s.openfoam_case.empty()) {
+    auto scope = phase("write polyMesh");
+    io::OpenFoamOptions options;
+    for (const auto& patch : m.patch_names)
+      if (patch == "vehicle" || patch == "bottom") options.patch_types[patch] = "wall";
+    io::write_openfoam_polymesh(m, s.openfoam_case, options);
+    fmt::print("wrote {}/constant/polyMesh\n", s.openfoam_case);
+  }
 
   if (s.yaw_deg) {
     auto scope = phase("mesh motion");
@@ -191,7 +204,7 @@ void run(const Settings& s) {
 int main(int argc, char** argv) {
   CLI::App app{
       "Truck-in-duct mesh of the crosswind case: generation, dual-geometry checks, partition study, CGNS"};
-  std::string case_path, output, elements, partition_method;
+  std::string case_path, output, openfoam_case, elements, partition_method;
   double size = 0;
   long long target_nodes = 0;
   int hex_layers = -1;
@@ -218,6 +231,8 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1LL, 2000000000LL))
       ->capture_default_str();
   app.add_option("-o,--output", output, "write the mesh to this CGNS file (atomically)");
+  app.add_option("--openfoam", openfoam_case,
+                 "also write the mesh as an OpenFOAM polyMesh into CASE_DIR/constant/polyMesh");
   app.add_option("--partitions", partitions,
                  "comma-separated part counts for the partition study, e.g. 2,16,128,1024")
       ->delimiter(',')
@@ -256,6 +271,7 @@ int main(int argc, char** argv) {
           s.mesh.spacing.size = mesh::size_for_target_nodes(s.mesh, s.target_nodes);
         }
         if (!output.empty()) s.output = output;
+        if (!openfoam_case.empty()) s.openfoam_case = openfoam_case;
         if (!partitions.empty()) s.partitions = partitions;
         if (!partition_method.empty()) s.partition.method = partition_method;
         if (yaw) {

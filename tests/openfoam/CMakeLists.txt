@@ -1,0 +1,1 @@
+vehaero_add_test(test_openfoam_polymesh SOURCES test_openfoam_polymesh.cpp LABELS io)
