@@ -1,7 +1,15 @@
 #!/usr/bin/env bash
 # Installs every build, test and run dependency of libvehaero on Debian bookworm (run as root).
 # Idempotent: quiet and quick when everything is already there.
+#   --with-openfoam  also Debian's OpenFOAM (v1912: checkMesh, pimpleFoam), for the side-by-side checks
 set -euo pipefail
+optional_pkgs=()
+for arg in "$@"; do
+  case "$arg" in
+    --with-openfoam) optional_pkgs+=(openfoam) ;;
+    *) echo "setup.sh: unknown option '$arg' (known: --with-openfoam)" >&2; exit 2 ;;
+  esac
+done
 
 pkgs=(
   build-essential cmake ninja-build pkg-config git clang-format
@@ -9,6 +17,7 @@ pkgs=(
   libfmt-dev libtomlplusplus-dev libcli11-dev libboost-dev
   openmpi-bin libopenmpi-dev
   python3-matplotlib python3-numpy
+  "${optional_pkgs[@]}"
 )
 backports_pkgs=(libcatch2-dev)
 
