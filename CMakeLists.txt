@@ -19,8 +19,17 @@ option(VEHAERO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSaniti
 option(VEHAERO_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 
 include(GNUInstallDirs)
-set(CMAKE_INSTALL_RPATH "${CMAKE_INSTALL_FULL_LIBDIR}")
+# Relocatable install: the apps find the libraries, and the libraries each other, relative to their
+# own location ($ORIGIN), so an install copied or installed to any prefix runs without
+# LD_LIBRARY_PATH. Dependencies outside the system's directories (PETSc's) keep their absolute path.
+file(RELATIVE_PATH VEHAERO_BINDIR_TO_LIBDIR "${CMAKE_INSTALL_FULL_BINDIR}" "${CMAKE_INSTALL_FULL_LIBDIR}")
+file(RELATIVE_PATH VEHAERO_BINDIR_TO_DATADIR "${CMAKE_INSTALL_FULL_BINDIR}" "${CMAKE_INSTALL_FULL_DATADIR}")
+set(CMAKE_INSTALL_RPATH "$ORIGIN/${VEHAERO_BINDIR_TO_LIBDIR}")
+set(VEHAERO_LIBRARY_INSTALL_RPATH "$ORIGIN")
 set(CMAKE_INSTALL_RPATH_USE_LINK_PATH ON)
+# Where the apps find the scripts they call, relative to their executable (the same in the build
+# tree, where apps/CMakeLists.txt copies them, and in an install).
+set(VEHAERO_SCRIPTS_FROM_BINDIR "${VEHAERO_BINDIR_TO_DATADIR}/vehaero/scripts")
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(VehaeroDependencies)
@@ -47,5 +56,14 @@ configure_package_config_file(cmake/vehaeroConfig.cmake.in "${CMAKE_CURRENT_BINA
 write_basic_package_version_file("${CMAKE_CURRENT_BINARY_DIR}/vehaeroConfigVersion.cmake"
                                  COMPATIBILITY SameMinorVersion)
 install(FILES "${CMAKE_CURRENT_BINARY_DIR}/vehaeroConfig.cmake" "${CMAKE_CURRENT_BINARY_DIR}/vehaeroConfigVersion.cmake"
-              cmake/VehaeroDependencies.cmake cmake/FindPETSc.cmake cmake/FindCGNS.cmake cmake/FindScotch.cmake
+              cmake/VehaeroPublicDependencies.cmake cmake/VehaeroDependencies.cmake cmake/FindPETSc.cmake
+              cmake/FindCGNS.cmake cmake/FindScotch.cmake
         DESTINATION "${VEHAERO_CMAKE_DIR}")
+
+# pkg-config: vehaero.pc (the C++ library) and vehaero-c.pc (the C API alone).
+include(VehaeroPkgConfig)
+
+# The scripts the apps call and the example cases, under share/vehaero.
+install(PROGRAMS scripts/plot_crosswind.py scripts/compare_crosswind.py
+        DESTINATION "${CMAKE_INSTALL_DATADIR}/vehaero/scripts")
+install(DIRECTORY examples/ DESTINATION "${CMAKE_INSTALL_DATADIR}/vehaero/examples")

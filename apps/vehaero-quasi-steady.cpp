@@ -9,10 +9,11 @@
 //
 // Writes DIR/quasi_steady.csv (time series, degrees for angles), DIR/summary.toml (peak values) and,
 // when python3 with matplotlib is found, DIR/fig08_aero_loads.png, fig11_deviation_yaw.png,
-// fig12_yaw_rate_steering.png through scripts/plot_crosswind.py. The whole case (including the
-// vehicle parameter, tyre and coefficient files) is read and checked before any output is made:
-// a bad key or value gives an error naming the file and line, exit code 1 and no output. Relative
-// paths in the case file are taken relative to its directory.
+// fig12_yaw_rate_steering.png through plot_crosswind.py, found relative to the executable
+// (<prefix>/share/vehaero/scripts; the build tree has a copy at the same relative place). The
+// whole case (including the vehicle parameter, tyre and coefficient files) is read and checked
+// before any output is made: a bad key or value gives an error naming the file and line, exit code
+// 1 and no output. Relative paths in the case file are taken relative to its directory.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -58,20 +59,14 @@ struct Summary {
   bool any_lifted = false;
 };
 
-std::string find_plot_script(const char* argv0, const std::string& case_path) {
-  std::vector<fs::path> starts;
+// The plot script's place relative to this executable (share/vehaero/scripts beside bin/ in an
+// install; the build tree holds a copy at the same relative place), so that it is found whatever
+// the prefix, the build directory or the working directory.
+fs::path plot_script_path(const char* argv0) {
   std::error_code ec;
-  const fs::path exe = fs::canonical(fs::path(argv0), ec);
-  if (!ec) starts.push_back(exe.parent_path());
-  starts.push_back(fs::absolute(fs::path(case_path)).parent_path());
-  for (fs::path dir : starts) {
-    for (int up = 0; up < 5 && !dir.empty(); ++up, dir = dir.parent_path()) {
-      const fs::path candidate = dir / "scripts" / "plot_crosswind.py";
-      if (fs::exists(candidate)) return candidate.string();
-      if (dir == dir.parent_path()) break;
-    }
-  }
-  return {};
+  fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) exe = fs::absolute(fs::path(argv0));
+  return (exe.parent_path() / VEHAERO_SCRIPTS_FROM_BINDIR / "plot_crosswind.py").lexically_normal();
 }
 
 std::string quote(const std::string& s) {
@@ -112,7 +107,7 @@ void write_summary(const std::string& path, const Case& c, const Summary& s, con
   f.commit();
 }
 
-int run(const Case& c, const std::string& out_dir, const std::string& python, const std::string& script,
+int run(const Case& c, const std::string& out_dir, const std::string& python, const fs::path& script,
         bool plots) {
   WallTimer wall;
   const auto table = aero::AeroCoefficientTable::from_file(c.coefficient_file, c.degrees);
@@ -216,13 +211,15 @@ int run(const Case& c, const std::string& out_dir, const std::string& python, co
   fmt::print("  wrote {}\n  wrote {}\n", csv_path, summary_path);
 
   if (!plots) return 0;
-  if (script.empty() || python.empty()) {
-    fmt::print("  plots skipped: {}\n", script.empty() ? "scripts/plot_crosswind.py not found"
-                                                       : "no python3 with matplotlib found (try --python)");
+  if (!fs::exists(script) || python.empty()) {
+    fmt::print("  plots skipped: {}\n", !fs::exists(script)
+                                            ? script.string() + " not found"
+                                            : "no python3 with matplotlib found (try --python)");
     return 0;
   }
-  const std::string cmd = fmt::format("{} {} {} --output-dir {} --title {}", quote(python), quote(script),
-                                      quote(csv_path), quote(out_dir), quote(c.title));
+  const std::string cmd =
+      fmt::format("{} {} {} --output-dir {} --title {}", quote(python), quote(script.string()),
+                  quote(csv_path), quote(out_dir), quote(c.title));
   std::fflush(stdout);  // our lines before the script's
   if (std::system(cmd.c_str()) != 0) {
     fmt::print(stderr, "vehaero-quasi-steady: warning: the plot script failed ({})\n", cmd);
@@ -243,7 +240,7 @@ int main(int argc, char** argv) {
       ->required();
   app.add_option("-o,--output-dir", out_dir, "directory for the CSV, the summary and the plots")
       ->capture_default_str();
-  app.add_flag("--no-plots", no_plots, "do not call scripts/plot_crosswind.py");
+  app.add_flag("--no-plots", no_plots, "do not call plot_crosswind.py (share/vehaero/scripts)");
   app.add_option("--python", python,
                  "python interpreter with matplotlib (default: python3, then /usr/bin/python3)");
   app.add_option("--duration", duration, "override [run] duration (s)")->check(CLI::PositiveNumber);
@@ -271,9 +268,9 @@ int main(int argc, char** argv) {
       w.ramp_length = *ramp_length;
       c.wind = aero::CrosswindProfile(w);  // checks the ramp against the region's length
     }
-    std::string py, script;
+    std::string py;
+    const fs::path script = plot_script_path(argv[0]);
     if (!no_plots) {
-      script = find_plot_script(argv[0], case_path);
       py = find_python(python.empty() ? std::vector<std::string>{"python3", "/usr/bin/python3"}
                                       : std::vector<std::string>{python});
     }

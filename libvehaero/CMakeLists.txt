@@ -1,7 +1,7 @@
 # One internal library per module (vehaero_<module>, alias vehaero::<module>); the umbrella target
 # vehaero::vehaero links them all. Modules are listed in dependency order: a module may use only
 # modules listed before it (see docs/architecture.md).
-set(VEHAERO_MODULES core mesh io fv les motion flow tyre driver vehicle aero coupler)
+set(VEHAERO_MODULES core mesh io fv les motion flow tyre driver vehicle aero coupler capi)
 
 # vehaero_add_module(<name> [PUBLIC_DEPS ...] [PRIVATE_DEPS ...])
 # Called from src/<name>/CMakeLists.txt; the module's sources are the .cpp files of that folder.
@@ -22,7 +22,8 @@ function(vehaero_add_module name)
   add_library(${target} ${sources})
   add_library(vehaero::${name} ALIAS ${target})
   set_target_properties(${target} PROPERTIES EXPORT_NAME ${name} OUTPUT_NAME vehaero_${name}
-                                             VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+                                             VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
+                                             INSTALL_RPATH "${VEHAERO_LIBRARY_INSTALL_RPATH}")
   target_include_directories(${target} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/libvehaero/include>
                                               $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_compile_features(${target} PUBLIC cxx_std_17)

@@ -133,11 +133,7 @@ CrosswindCase read_crosswind_case(const std::string& path) {
   return c;
 }
 
-int run_crosswind(const CrosswindCase& c, const CrosswindRunOptions& options, const Communicator& comm) {
-  const bool root = comm.rank() == 0;
-  const WallTimer wall;
-  fs::create_directories(options.output_dir);
-
+CrosswindAeroModel make_crosswind_aero_model(const CrosswindCase& c, const Communicator& comm) {
   // The mesh in the truck's frame (origin at the CG), renumbered for cache locality.
   mesh::TruckInDuct domain = mesh::make_truck_in_duct(c.mesh);
   mesh::renumber_nodes(domain.mesh, mesh::reverse_cuthill_mckee(domain.mesh));
@@ -157,10 +153,23 @@ int run_crosswind(const CrosswindCase& c, const CrosswindRunOptions& options, co
   settings.boundary["vehicle"] =
       c.wall_model ? flow::BoundaryCondition::wall_modelled() : flow::BoundaryCondition::no_slip();
   if (c.upwind_box) settings.convection = aero::upwind_region_ahead_of_truck(domain.domain, domain.truck);
-  LesAerodynamicModel model(domain.mesh, settings, c.les, comm, track);
+  CrosswindAeroModel out;
+  out.model = std::make_unique<LesAerodynamicModel>(domain.mesh, settings, c.les, comm, track);
+  out.global_mesh = std::move(domain.mesh);
+  return out;
+}
+
+int run_crosswind(const CrosswindCase& c, const CrosswindRunOptions& options, const Communicator& comm) {
+  const bool root = comm.rank() == 0;
+  const WallTimer wall;
+  fs::create_directories(options.output_dir);
+
+  CrosswindAeroModel les = make_crosswind_aero_model(c, comm);
+  LesAerodynamicModel& model = *les.model;
+  const mesh::Mesh& global_mesh = les.global_mesh;
   if (root)
     fmt::print("vehaero-crosswind: {}\n  {} nodes on {} rank(s); precursor {} s, coupled run {} s\n", c.title,
-               domain.mesh.num_nodes(), comm.size(), c.precursor, c.duration);
+               global_mesh.num_nodes(), comm.size(), c.precursor, c.duration);
 
   vehicle::TruckModel truck(c.truck, *vehicle::make_tyre_model(c.truck.tyres));
   vehicle::TruckState start = truck.straight_running();
@@ -301,7 +310,7 @@ int run_crosswind(const CrosswindCase& c, const CrosswindRunOptions& options, co
     if (next_snapshot < c.snapshots.size() && r.time >= c.snapshots[next_snapshot] - 1e-9) {
       const fs::path snap =
           options.output_dir / fmt::format("snapshot_t{:.2f}.cgns", c.snapshots[next_snapshot]);
-      write_snapshot(snap, domain.mesh, model, Vec3(r.motion.Xdot(), r.motion.Ydot(), 0), r.time, q_ref);
+      write_snapshot(snap, global_mesh, model, Vec3(r.motion.Xdot(), r.motion.Ydot(), 0), r.time, q_ref);
       ++next_snapshot;
     }
     if (root && (r.time >= next_progress - 1e-9 || last)) {
@@ -336,7 +345,7 @@ int run_crosswind(const CrosswindCase& c, const CrosswindRunOptions& options, co
     o << fmt::format("# Summary of the coupled LES run of {} ({}); angles in degrees, SI units otherwise.\n",
                      c.path, c.title);
     o << fmt::format("nodes = {}\nranks = {}\nsteps = {}\nend_time = {}\nwall_seconds = {:.1f}\n",
-                     domain.mesh.num_nodes(), comm.size(), run.steps(), run.time(), wall.seconds());
+                     global_mesh.num_nodes(), comm.size(), run.steps(), run.time(), wall.seconds());
     o << fmt::format("peak_deviation_Y = {:.6f}\npeak_deviation_t = {:.4f}\n", Y.value, Y.time);
     o << fmt::format("peak_yaw_deg = {:.6f}\npeak_yaw_t = {:.4f}\n", yaw.value * kDeg, yaw.time);
     o << fmt::format("peak_yaw_rate_deg_s = {:.6f}\npeak_yaw_rate_t = {:.4f}\n", yaw_rate.value * kDeg,

@@ -353,14 +353,15 @@ TyreForces MagicFormulaTyre::evaluate_file_convention(double Fz, double alpha, d
   out.Fy = Gyk * lat.Fy0 + SVyk;                                                      // 4.E58 F_y
 
   // --- Aligning torque, combined slip (4.E71-4.E78) ---------------------------------------------
-  // Equivalent slip angles (PAC2002 form with tan; the 2nd ed. writes the small-angle sqrt form).
+  // Equivalent slip angles in the arctan form of Besselink, Schmeitz & Pacejka (2010), as MFeval and
+  // TNO's solver (not the book's sqrt form of 4.E77-4.E78; magic_formula.hpp says why).
   const double k_ratio = X.K / Y.K;
   const double alpha_t_eq =
       std::atan(std::sqrt(std::tan(alpha_t) * std::tan(alpha_t) + k_ratio * k_ratio * kappa * kappa)) *
-      sgn(alpha_t);  // 4.E77
+      sgn(alpha_t);  // 4.E77 (arctan form)
   const double alpha_r_eq =
       std::atan(std::sqrt(std::tan(alpha_r) * std::tan(alpha_r) + k_ratio * k_ratio * kappa * kappa)) *
-      sgn(alpha_r);  // 4.E78
+      sgn(alpha_r);  // 4.E78 (arctan form)
   const double s =
       c.R0 * (c.SSZ1 + c.SSZ2 * (out.Fy / c.Fz0p) + (c.SSZ3 + c.SSZ4 * dfz) * gamma_z) * c.LS;  // 4.E76
   const double Fy_prime = out.Fy - SVyk;                                                        // 4.E74 F'y

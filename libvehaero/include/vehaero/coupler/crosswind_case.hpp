@@ -53,6 +53,15 @@ struct CrosswindCase {
 /// Reads and checks the case (and the vehicle file it names) before anything is written.
 CrosswindCase read_crosswind_case(const std::string& path);
 
+/// The case's LES as an aerodynamic model (what run_crosswind couples, and the C API's
+/// vehaero_aero_create_les): the truck-in-duct mesh in the truck's frame, renumbered; the paper's
+/// boundary conditions with the gust on the CG's earth track; the limited upwind box. Collective.
+struct CrosswindAeroModel {
+  mesh::Mesh global_mesh;  ///< the whole mesh (every rank), for snapshots
+  std::unique_ptr<LesAerodynamicModel> model;
+};
+CrosswindAeroModel make_crosswind_aero_model(const CrosswindCase& c, const Communicator& comm);
+
 struct CrosswindRunOptions {
   std::filesystem::path output_dir = "crosswind_output";
   /// A checkpoint to continue from (the base name, without ".<rank>of<size>"); empty: the precursor's

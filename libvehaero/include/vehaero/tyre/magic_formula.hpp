@@ -11,6 +11,21 @@
 // (1 + PDY3 gamma^2), Kya scaled by LMUY instead of LKY, sgn(kappa) in alpha_t,eq, 0.1 N added to
 // C*D); we follow the book, so results match Chrono's only where those terms vanish.
 //
+// COMBINED-SLIP ALIGNING TORQUE: one place where the code does NOT follow the book
+//   The pneumatic trail and the residual torque of combined slip are evaluated at the equivalent
+//   slip angles in the arctan form of Besselink, Schmeitz & Pacejka (2010), which MFeval and TNO's
+//   MF-Tyre solver use for PAC2002 / MF 5.2:
+//       alpha_t,eq = atan(sqrt(tan^2(alpha_t) + (Kxk/Kya)^2 kappa^2)) sgn(alpha_t),
+//       alpha_r,eq = atan(sqrt(tan^2(alpha_r) + (Kxk/Kya)^2 kappa^2)) sgn(alpha_r),
+//   not the book's square-root form 4.E77-4.E78, alpha_eq = sqrt(alpha^2 + (Kxk/Kya)^2 kappa^2)
+//   sgn(alpha). Why: property files are fitted with TNO's solver, so its form is the one that
+//   reproduces the measured Mz; and the arctan form keeps |alpha_eq| < pi/2 however large the slip.
+//   The two agree at small slip (tan a ~ a, atan x ~ x) and differ at large combined slip: on the
+//   truck tyre (examples/tyres) by up to 5.8 % of the pure-slip peak |Mz| at the same load (5.5 % at
+//   FNOMIN) over |alpha| <= 0.31 rad, |kappa| <= 0.33 (tests/tyre_reference, which checks the code
+//   against an implementation written apart from it: Fx, Fy in pure and combined slip and this Mz
+//   to 1e-14 of Fz and Fz R0; docs/validation.md).
+//
 // SIGN CONVENTION OF THIS API (the vehicle code relies on it)
 //   Axes: ISO 8855 vehicle/wheel axes, x forward (wheel heading), y left, z up.
 //   slip_angle alpha: alpha = -atan(v_y / |v_x|), v_y the lateral velocity of the wheel centre in

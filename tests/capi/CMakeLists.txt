@@ -1,0 +1,23 @@
+# The C API: in-process checks against the C++ library, and the C example of examples/c_coupling
+# built as C and run on the quasi-steady case and on a tiny LES case.
+vehaero_add_test(test_capi SOURCES test_capi.cpp LABELS capi)
+target_link_libraries(test_capi PRIVATE vehaero::capi)
+
+add_executable(example_c_coupling ${PROJECT_SOURCE_DIR}/examples/c_coupling/couple.c)
+target_link_libraries(example_c_coupling PRIVATE vehaero::capi m)
+set_target_properties(example_c_coupling PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+target_compile_options(example_c_coupling PRIVATE -Wall -Wextra -Wpedantic
+                                                  $<$<BOOL:${VEHAERO_WARNINGS_AS_ERRORS}>:-Werror>)
+set(_examples ${PROJECT_SOURCE_DIR}/examples)
+# 3 s of the quasi-steady case: the truck is pushed sideways by the crosswind (entered at 0.80 s).
+add_test(NAME example_c_coupling_quasi_steady
+         COMMAND example_c_coupling ${_examples}/vehicles/truck_9t.toml quasi-steady
+                 ${_examples}/crosswind_truck/quasi_steady.toml 3.0)
+# A few steps of the LES of the tiny crosswind case.
+add_test(NAME example_c_coupling_les
+         COMMAND example_c_coupling ${_examples}/vehicles/truck_9t.toml les
+                 ${PROJECT_SOURCE_DIR}/tests/crosswind_app/tiny_coupled.toml 0.05 0.02)
+set_tests_properties(example_c_coupling_quasi_steady example_c_coupling_les PROPERTIES
+                     LABELS capi ENVIRONMENT "${VEHAERO_MPI_ENV}"
+                     PASS_REGULAR_EXPRESSION "peak lateral deviation Y = "
+                     FAIL_REGULAR_EXPRESSION "failed|nan|inf")
