@@ -5,8 +5,9 @@
  *   couple VEHICLE.toml quasi-steady CASE.toml DURATION [DT]   quasi-steady aerodynamics
  *   couple VEHICLE.toml les CASE.toml DURATION [DT]            the LES of a coupled crosswind case
  *
- * Prints the motion and the loads every 0.5 s and the peak lateral deviation; exit status 0 on
- * success, 1 with the library's message on an error. */
+ * Prints (on rank 0) the motion and the loads every 0.5 s and the peak lateral deviation; exit
+ * status 0 on success, 1 with the library's message on an error. Under mpiexec every rank runs the
+ * same program: the LES is distributed over them, the vehicle and the quasi-steady model are not. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -20,7 +21,10 @@ static int check(vehaero_status status, const char* call) {
   return status == VEHAERO_OK;
 }
 
+static int g_rank = 0; /* every rank runs the same coupling; rank 0 prints */
+
 static void print_state(const vehaero_motion* m, const vehaero_loads* l) {
+  if (g_rank != 0) return;
   printf("t = %6.3f s  X = %8.3f m  Y = %8.4f m  yaw = %8.5f rad  Fy = %9.1f N  Mz = %10.1f N m\n", m->time,
          m->X, m->Y, m->yaw, l->force[1], l->moment[2]);
 }
@@ -33,6 +37,8 @@ int main(int argc, char** argv) {
   const double duration = atof(argv[4]);
   const double requested_dt = argc > 5 ? atof(argv[5]) : 1e-3;
   int ok = check(vehaero_initialize(&argc, &argv), "vehaero_initialize");
+  int size = 1;
+  ok = ok && check(vehaero_rank(&g_rank, &size), "vehaero_rank");
   vehaero_vehicle* vehicle = NULL;
   vehaero_aero_model* aero = NULL;
   vehaero_motion motion;
@@ -71,7 +77,7 @@ int main(int argc, char** argv) {
   if (ok) {
     ok = check(vehaero_aero_loads(aero, &loads), "vehaero_aero_loads");
     print_state(&motion, &loads);
-    printf("peak lateral deviation Y = %.6f m; final yaw = %.8f rad\n", peak_Y, motion.yaw);
+    if (g_rank == 0) printf("peak lateral deviation Y = %.6f m; final yaw = %.8f rad\n", peak_Y, motion.yaw);
   }
   /* The models go before vehaero_finalize(), which tears down MPI, PETSc and Kokkos. */
   vehaero_aero_destroy(aero);

@@ -1,6 +1,7 @@
 # The C API: in-process checks against the C++ library, and the C example of examples/c_coupling
-# built as C and run on the quasi-steady case and on a tiny LES case.
-vehaero_add_test(test_capi SOURCES test_capi.cpp LABELS capi)
+# built as C and run on the quasi-steady case and on a tiny LES case (on 1 and 2 ranks): the exit status
+# counts, and any "failed" (a call that did not return VEHAERO_OK), nan or inf in the output fails it.
+vehaero_add_test(test_capi SOURCES test_capi.cpp RANKS 1 2 LABELS capi)
 target_link_libraries(test_capi PRIVATE vehaero::capi)
 
 add_executable(example_c_coupling ${PROJECT_SOURCE_DIR}/examples/c_coupling/couple.c)
@@ -17,7 +18,12 @@ add_test(NAME example_c_coupling_quasi_steady
 add_test(NAME example_c_coupling_les
          COMMAND example_c_coupling ${_examples}/vehicles/truck_9t.toml les
                  ${PROJECT_SOURCE_DIR}/tests/crosswind_app/tiny_coupled.toml 0.05 0.02)
-set_tests_properties(example_c_coupling_quasi_steady example_c_coupling_les PROPERTIES
+# The same LES on 2 ranks (the model is collective).
+add_test(NAME example_c_coupling_les_np2
+         COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 ${MPIEXEC_PREFLAGS} $<TARGET_FILE:example_c_coupling>
+                 ${_examples}/vehicles/truck_9t.toml les ${PROJECT_SOURCE_DIR}/tests/crosswind_app/tiny_coupled.toml
+                 0.05 0.02)
+set_tests_properties(example_c_coupling_quasi_steady example_c_coupling_les example_c_coupling_les_np2 PROPERTIES
                      LABELS capi ENVIRONMENT "${VEHAERO_MPI_ENV}"
-                     PASS_REGULAR_EXPRESSION "peak lateral deviation Y = "
                      FAIL_REGULAR_EXPRESSION "failed|nan|inf")
+set_tests_properties(example_c_coupling_les_np2 PROPERTIES PROCESSORS 2 LABELS "capi;mpi")

@@ -167,7 +167,10 @@ TEST_CASE("C API: bad input and misuse give a status and a message, not an excep
   CHECK_THAT(std::string(vehaero_last_error()), ContainsSubstring("no_such_vehicle.toml"));
 
   // A misspelt key in a copy of the quasi-steady case (with the files it names beside it).
-  const fs::path dir = vehaero::test::scratch_dir("capi_bad_case");
+  int rank = 0, size = 0;
+  REQUIRE(vehaero_rank(&rank, &size) == VEHAERO_OK);
+  CHECK(size == vehaero::Communicator::world().size());
+  const fs::path dir = vehaero::test::scratch_dir("capi_bad_case_np" + std::to_string(size), rank);
   fs::create_directories(dir / "crosswind_truck");
   for (const char* sub : {"vehicles", "tyres"})
     fs::copy(source_dir / "examples" / sub, dir / sub, fs::copy_options::recursive);
@@ -200,6 +203,7 @@ TEST_CASE("C API: bad input and misuse give a status and a message, not an excep
   CHECK_THAT(std::string(vehaero_last_error()), ContainsSubstring("positive"));
   CHECK(vehaero_vehicle_advance(vehicle, 1e-3, nullptr) == VEHAERO_ERROR_ARGUMENT);
   CHECK(vehaero_vehicle_motion(nullptr, nullptr) == VEHAERO_ERROR_ARGUMENT);
+  CHECK(vehaero_rank(nullptr, &size) == VEHAERO_ERROR_ARGUMENT);
   REQUIRE(vehaero_aero_create_quasi_steady(qs_case.c_str(), &model) == VEHAERO_OK);
   vehaero_motion motion{};
   CHECK(vehaero_aero_advance(model, &motion, 1e-3) == VEHAERO_ERROR_ARGUMENT);

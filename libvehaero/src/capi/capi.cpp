@@ -151,6 +151,16 @@ vehaero_status vehaero_finalize(void) {
   });
 }
 
+vehaero_status vehaero_rank(int* rank, int* size) {
+  return guarded([&] {
+    need(rank && size, "vehaero_rank", "rank or size is NULL");
+    need_environment("vehaero_rank");
+    const Communicator world = Communicator::world();
+    *rank = world.rank();
+    *size = world.size();
+  });
+}
+
 vehaero_status vehaero_vehicle_create(const char* parameter_file, double initial_X,
                                       vehaero_vehicle** vehicle) {
   return guarded([&] {

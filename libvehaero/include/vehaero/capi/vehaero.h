@@ -66,6 +66,8 @@ const char* vehaero_version(void);
  * and Kokkos to it. */
 vehaero_status vehaero_initialize(int* argc, char*** argv);
 vehaero_status vehaero_finalize(void);
+/* This process's rank in MPI_COMM_WORLD and the number of ranks (for output on one rank only). */
+vehaero_status vehaero_rank(int* rank, int* size);
 
 /* The three-axle truck with its steering system, driver and tyres, from a vehicle parameter file
  * (examples/vehicles/truck_9t.toml); it starts in straight running at the file's speed with its CG
