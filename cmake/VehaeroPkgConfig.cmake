@@ -42,6 +42,12 @@ if(_vehaero_mpi_link)
   string(APPEND VEHAERO_PC_EXTRA_LIBS " ${_vehaero_mpi_link}")
 endif()
 
+# A sanitized library needs the sanitizer runtimes first in every program that links it.
+set(VEHAERO_PC_SANITIZE_LIBS "")
+if(VEHAERO_SANITIZE)
+  set(VEHAERO_PC_SANITIZE_LIBS " -fsanitize=address,undefined")
+endif()
+
 configure_file("${CMAKE_CURRENT_LIST_DIR}/vehaero.pc.in" "${PROJECT_BINARY_DIR}/vehaero.pc" @ONLY)
 install(FILES "${PROJECT_BINARY_DIR}/vehaero.pc" DESTINATION "${VEHAERO_PKGCONFIG_DIR}")
 if(TARGET vehaero_capi)

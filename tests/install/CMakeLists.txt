@@ -8,6 +8,6 @@ add_test(NAME install_consumer
                  -DCONSUMER_SOURCE=${CMAKE_CURRENT_SOURCE_DIR}/consumer -DGENERATOR=${CMAKE_GENERATOR}
                  -DCONFIGURED_PREFIX=${CMAKE_INSTALL_PREFIX} -DLIBDIR=${CMAKE_INSTALL_LIBDIR}
                  -DCXX_COMPILER=${CMAKE_CXX_COMPILER} -DC_COMPILER=${CMAKE_C_COMPILER}
-                 -DUSER_GUIDE=${PROJECT_SOURCE_DIR}/docs/user_guide.md
+                 -DUSER_GUIDE=${PROJECT_SOURCE_DIR}/docs/user_guide.md -DSANITIZE=${VEHAERO_SANITIZE}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/run_consumer.cmake)
 set_tests_properties(install_consumer PROPERTIES LABELS "install" ENVIRONMENT "${VEHAERO_MPI_ENV}")

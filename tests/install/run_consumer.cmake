@@ -75,6 +75,11 @@ if(NOT step_output MATCHES "peak lateral deviation Y = ")
 endif()
 
 # 5. The Python (ctypes) example of docs/user_guide.md, as printed there, on the installed library.
+# An interpreter without the sanitizer runtimes cannot load sanitized libraries: not in that build.
+if(SANITIZE)
+  message(STATUS "the Python example is not run in the sanitizer build")
+  return()
+endif()
 file(READ "${USER_GUIDE}" guide)
 string(FIND "${guide}" "<!-- tested: python-ctypes -->" at)
 if(at LESS 0)
