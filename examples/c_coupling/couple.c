@@ -2,8 +2,12 @@
  * explicit exchange of the seed paper (Section 2.2.3): loads at t_n drive the vehicle over
  * [t_n, t_n+1], then the aerodynamic model moves to t_n+1 with the new motion.
  *
- *   couple VEHICLE.toml quasi-steady CASE.toml DURATION [DT]   quasi-steady aerodynamics
- *   couple VEHICLE.toml les CASE.toml DURATION [DT]            the LES of a coupled crosswind case
+ *   couple VEHICLE.toml quasi-steady CASE.toml DURATION [DT]            quasi-steady aerodynamics
+ *   couple VEHICLE.toml les CASE.toml DURATION [DT [PRECURSOR]]         the LES of a crosswind case
+ *
+ * PRECURSOR (s, default 0): the aerodynamic model first runs that long with the truck held straight
+ * at its speed, ending at t = 0 (the LES starts from air at rest, so that its start-up transient is
+ * over before the truck feels the loads), then the coupling starts.
  *
  * Prints (on rank 0) the motion and the loads every 0.5 s and the peak lateral deviation; exit
  * status 0 on success, 1 with the library's message on an error. Under mpiexec every rank runs the
@@ -31,11 +35,12 @@ static void print_state(const vehaero_motion* m, const vehaero_loads* l) {
 
 int main(int argc, char** argv) {
   if (argc < 5 || (strcmp(argv[2], "quasi-steady") != 0 && strcmp(argv[2], "les") != 0)) {
-    fprintf(stderr, "usage: couple VEHICLE.toml quasi-steady|les CASE.toml DURATION [DT]\n");
+    fprintf(stderr, "usage: couple VEHICLE.toml quasi-steady|les CASE.toml DURATION [DT [PRECURSOR]]\n");
     return 2;
   }
   const double duration = atof(argv[4]);
   const double requested_dt = argc > 5 ? atof(argv[5]) : 1e-3;
+  const double precursor = argc > 6 ? atof(argv[6]) : 0.0;
   int ok = check(vehaero_initialize(&argc, &argv), "vehaero_initialize");
   int size = 1;
   ok = ok && check(vehaero_rank(&g_rank, &size), "vehaero_rank");
@@ -50,8 +55,26 @@ int main(int argc, char** argv) {
     ok = ok && check(vehaero_aero_create_les(argv[3], &aero), "vehaero_aero_create_les");
   else
     ok = ok && check(vehaero_aero_create_quasi_steady(argv[3], &aero), "vehaero_aero_create_quasi_steady");
-  /* Start in steady straight running under the loads at t = 0 (as vehaero-quasi-steady does). */
   ok = ok && check(vehaero_vehicle_motion(vehicle, &motion), "vehaero_vehicle_motion");
+  if (ok && precursor > 0) {
+    /* The truck held straight at its speed from t = -PRECURSOR to 0: a motion given to the model. */
+    vehaero_motion held = motion;
+    held.time = -precursor;
+    held.X = motion.X - motion.U * precursor;
+    ok = check(vehaero_aero_initialize(aero, &held), "vehaero_aero_initialize");
+    while (ok && held.time < 0) {
+      double dt = requested_dt, aero_dt = 0;
+      ok = check(vehaero_aero_max_time_step(aero, &aero_dt), "vehaero_aero_max_time_step");
+      if (aero_dt < dt) dt = aero_dt;
+      if (-held.time < dt) dt = -held.time; /* ends exactly at t = 0 */
+      held.time += dt;
+      held.X += held.U * dt;
+      ok = ok && check(vehaero_aero_advance(aero, &held, dt), "vehaero_aero_advance");
+    }
+    if (ok && g_rank == 0) printf("precursor of %g s done\n", precursor);
+  }
+  /* Start in steady straight running under the loads at t = 0 (as vehaero-quasi-steady does); a
+   * model that already holds its state at t = 0 (after the precursor) keeps it. */
   ok = ok && check(vehaero_aero_initialize(aero, &motion), "vehaero_aero_initialize");
   ok = ok && check(vehaero_aero_loads(aero, &loads), "vehaero_aero_loads");
   ok = ok && check(vehaero_vehicle_trim(vehicle, &loads), "vehaero_vehicle_trim");

@@ -14,15 +14,15 @@ set(_examples ${PROJECT_SOURCE_DIR}/examples)
 add_test(NAME example_c_coupling_quasi_steady
          COMMAND example_c_coupling ${_examples}/vehicles/truck_9t.toml quasi-steady
                  ${_examples}/crosswind_truck/quasi_steady.toml 3.0)
-# A few steps of the LES of the tiny crosswind case.
+# A few steps of the LES of the tiny crosswind case, after a precursor of 0.04 s.
 add_test(NAME example_c_coupling_les
          COMMAND example_c_coupling ${_examples}/vehicles/truck_9t.toml les
-                 ${PROJECT_SOURCE_DIR}/tests/crosswind_app/tiny_coupled.toml 0.05 0.02)
+                 ${PROJECT_SOURCE_DIR}/tests/crosswind_app/tiny_coupled.toml 0.05 0.02 0.04)
 # The same LES on 2 ranks (the model is collective).
 add_test(NAME example_c_coupling_les_np2
          COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 ${MPIEXEC_PREFLAGS} $<TARGET_FILE:example_c_coupling>
                  ${_examples}/vehicles/truck_9t.toml les ${PROJECT_SOURCE_DIR}/tests/crosswind_app/tiny_coupled.toml
-                 0.05 0.02)
+                 0.05 0.02 0.04)
 set_tests_properties(example_c_coupling_quasi_steady example_c_coupling_les example_c_coupling_les_np2 PROPERTIES
                      LABELS capi ENVIRONMENT "${VEHAERO_MPI_ENV}"
                      FAIL_REGULAR_EXPRESSION "failed|nan|inf")
