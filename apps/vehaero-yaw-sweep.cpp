@@ -4,7 +4,10 @@
 //   vehaero-yaw-sweep CASE [--output-dir D] [--size S] [--angles 0,5,...] [--restart] [--petsc OPTS]
 //
 // In D: per angle yaw_<deg>deg/{loads.csv, checkpoint.<rank>of<ranks>, summary.csv}; then, from every
-// finished angle in D, sweep_coefficients.csv, sweep_summary.csv (standard errors) and a plot.
+// finished angle in D, sweep_coefficients.csv, sweep_summary.csv (standard errors) and a plot. With
+// [sweep] slices = N also per angle section_loads.csv (each slice's loads per step) and sections.csv,
+// and sweep_sections.csv: the steady loads of N equal slices of the truck along its length
+// (aero/sectional_loads.hpp, the strip model's table).
 // SIGINT / SIGTERM: checkpoint, exit 128 + signal; --restart continues unfinished angles and skips
 // finished ones (with a summary.csv), so angles may also run as separate jobs (--angles 10).
 //
@@ -13,7 +16,8 @@
 //   [flow]   flow/case_settings.hpp without [[flow.boundary]] (the sweep sets the boundaries)
 //   [les], [wall_model]   the LES closure and wall law (flow::read_les_settings)
 //   [sweep]  speed, angles_deg, skip_flow_throughs, average_flow_throughs, batches, wall_model
-//            ("spalding" | "no_slip"), upwind_box, upwind_gap, reference_area, reference_length
+//            ("spalding" | "no_slip"), upwind_box, upwind_gap, reference_area, reference_length,
+//            slices (0: none)
 //   [output] directory, progress_interval, checkpoint_interval, plot_script, provisional
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -27,6 +31,7 @@
 
 #include <fmt/format.h>
 
+#include "vehaero/aero/sectional_loads.hpp"
 #include "vehaero/aero/yaw_sweep.hpp"
 #include "vehaero/core/atomic_file.hpp"
 #include "vehaero/core/case_file.hpp"
@@ -34,6 +39,7 @@
 #include "vehaero/core/timer.hpp"
 #include "vehaero/coupler/les_aero_model.hpp"
 #include "vehaero/flow/case_settings.hpp"
+#include "vehaero/io/csv_writer.hpp"
 #include "vehaero/mesh/renumber.hpp"
 #include "vehaero/mesh/truck_in_duct.hpp"
 
@@ -47,6 +53,7 @@ struct SweepCase {
   mesh::TruckInDuctOptions mesh;
   flow::FlowSettings flow;
   std::vector<double> angles_deg;
+  int slices = 0;
   aero::YawSweepProvenance how;  // inflow, window (flow-through times of L), batches, reference
   std::string output_dir = "yaw_sweep", plot_script, provisional;
   long progress_interval = 50, checkpoint_interval = 500;
@@ -75,6 +82,7 @@ SweepCase read_case(const std::string& path) {
   h.inflow.upwind_gap = s.get_real("upwind_gap", h.inflow.upwind_gap, Range::non_negative());
   h.reference.area = s.get_real("reference_area", h.reference.area, Range::positive());
   h.reference.length = s.get_real("reference_length", h.reference.length, Range::positive());
+  c.slices = static_cast<int>(s.get_int("slices", 0, Range::closed(0, 100)));
   if (const auto o = root.optional_table("output")) {
     c.output_dir = o->get_string("directory", c.output_dir);
     c.progress_interval = o->get_int("progress_interval", c.progress_interval, Range::at_least(1));
@@ -100,6 +108,44 @@ std::string angle_dir(const SweepCase& c, double a) {
   return (fs::path(c.output_dir) / fmt::format("yaw_{:g}deg", a)).string();
 }
 
+// Equal slices over the truck's length (its front at the largest x).
+aero::VehicleSlices truck_slices(const mesh::TruckInDuct& duct, int count) {
+  return aero::VehicleSlices::uniform(duct.truck.hi.x(), duct.truck.lo.x(), count);
+}
+
+void write_slice_row(io::CsvWriter& out, const std::vector<aero::LoadSeries>& slices, std::size_t i) {
+  std::vector<double> row = {slices[0].time[i]};
+  for (const auto& s : slices)
+    for (const auto& comp : s.component) row.push_back(comp[i]);
+  out.write_row(row);
+}
+
+// The rows of an earlier segment's section_loads.csv (or of its ".partial", when newer) up to a
+// checkpoint's time.
+std::vector<aero::LoadSeries> earlier_slice_series(const std::string& history, int count, double up_to) {
+  std::string from = fs::exists(history) ? history : "";
+  const std::string partial = history + ".partial";
+  if (fs::exists(partial) && (from.empty() || fs::last_write_time(partial) > fs::last_write_time(from)))
+    from = partial;
+  std::vector<aero::LoadSeries> s(static_cast<std::size_t>(count));
+  if (from.empty()) return s;
+  const io::CsvTable t = io::read_csv(from);
+  require(t.columns == aero::sectional_history_columns(count), Location{from, 0, ""},
+          "not the sectional history of {} slices", count);
+  for (const auto& r : t.rows) {
+    if (r[0] > up_to) break;
+    for (std::size_t k = 0; k < s.size(); ++k) {
+      AeroLoads l;
+      for (int q = 0; q < 3; ++q) {
+        l.force[q] = r[1 + 6 * k + static_cast<std::size_t>(q)];
+        l.moment[q] = r[4 + 6 * k + static_cast<std::size_t>(q)];
+      }
+      s[k].add(r[0], l);
+    }
+  }
+  return s;
+}
+
 struct Progress {
   std::size_t angles_left = 0;  // after this one
   double sweep_wall = 0;        // wall seconds so far
@@ -120,16 +166,20 @@ int run_angle(const SweepCase& c, const mesh::TruckInDuct& duct, double a, bool 
   const double rho = settings.density;
   coupler::LesAeroOptions options;
   options.yaw_motion = false;  // the truck is not yawed: body axes = duct axes
+  if (c.slices > 0) options.slices = truck_slices(duct, c.slices);
   coupler::LesAerodynamicModel model(duct.mesh, std::move(settings), options, comm);
   model.initialize(motion);
   aero::LoadSeries series;
-  const std::string history = dir + "/loads.csv";
+  std::vector<aero::LoadSeries> slice_series(static_cast<std::size_t>(c.slices));
+  const std::string history = dir + "/loads.csv", slice_history = dir + "/section_loads.csv";
   if (restart && fs::exists(ck)) {
     std::ifstream in(ck, std::ios::binary);
     model.restore_state(in);
     series = aero::earlier_load_series(history, model.state().time);
+    if (c.slices > 0) slice_series = earlier_slice_series(slice_history, c.slices, model.state().time);
   }
   std::optional<aero::LoadHistoryWriter> out;
+  std::optional<io::CsvWriter> slice_out;
   if (comm.is_root()) {
     out.emplace(history, rho, c.how.reference,
                 std::vector<std::string>{fmt::format(
@@ -137,6 +187,15 @@ int run_angle(const SweepCase& c, const mesh::TruckInDuct& duct, double a, bool 
                     c.path, a, c.how.inflow.speed)});
     for (std::size_t i = 0; i < series.size(); ++i)
       out->write(series.time[i], series.loads(i), c.how.inflow.speed);
+    if (c.slices > 0) {
+      slice_out.emplace(
+          slice_history, aero::sectional_history_columns(c.slices),
+          std::vector<std::string>{fmt::format(
+              "vehaero-yaw-sweep {}: yaw {:g} deg, loads of each slice about the CG, body axes", c.path, a)},
+          io::CsvWriter::round_trip);
+      const std::size_t kept = slice_series.empty() ? 0 : slice_series[0].size();
+      for (std::size_t i = 0; i < kept; ++i) write_slice_row(*slice_out, slice_series, i);
+    }
   }
   const double flow_through = c.mesh.truck.length / c.how.inflow.speed;
   const double t_skip = c.how.skip_flow_throughs * flow_through,
@@ -151,6 +210,7 @@ int run_angle(const SweepCase& c, const mesh::TruckInDuct& duct, double a, bool 
     model.save_state(f.stream());
     f.commit();
     if (out) out->flush();
+    if (slice_out) slice_out->flush();
   };
   WallTimer interval;
   long steps = 0;
@@ -164,6 +224,9 @@ int run_angle(const SweepCase& c, const mesh::TruckInDuct& duct, double a, bool 
     const AeroLoads& l = model.loads();
     series.add(model.state().time, l);
     if (out) out->write(model.state().time, l, c.how.inflow.speed);
+    for (std::size_t k = 0; k < slice_series.size(); ++k)
+      slice_series[k].add(model.state().time, model.sectional_loads()[k]);
+    if (slice_out) write_slice_row(*slice_out, slice_series, slice_series[0].size() - 1);
     stop = static_cast<int>(comm.max(static_cast<long long>(g_stop)));
     const long step = model.state().step;
     if (c.checkpoint_interval > 0 && step % c.checkpoint_interval == 0 && stop == 0) save();
@@ -187,6 +250,7 @@ int run_angle(const SweepCase& c, const mesh::TruckInDuct& duct, double a, bool 
   progress.sweep_wall += interval.seconds();
   if (stop != 0 || c.checkpoint_interval > 0) save();
   if (out) out->close();
+  if (slice_out) slice_out->close();
   if (stop != 0) {
     if (comm.is_root())
       fmt::print(
@@ -201,6 +265,14 @@ int run_angle(const SweepCase& c, const mesh::TruckInDuct& duct, double a, bool 
                                   {fmt::format("vehaero-yaw-sweep {}, yaw {:g} deg", c.path, a)});
     fmt::print("yaw {:g} deg done: {} (batch lag-1 correlation <= {:.2f})\n", a, aero::describe(p),
                p.max_lag1);
+    if (c.slices > 0) {
+      std::vector<aero::SweepPoint> sections;
+      for (const auto& ss : slice_series)
+        sections.push_back(aero::average_sweep_point(a * deg, ss, t_skip, t_end, c.how.batches, rho,
+                                                     c.how.inflow.speed, c.how.reference));
+      aero::write_sectional_table(dir + "/sections.csv", options.slices, {sections}, c.how.reference,
+                                  {fmt::format("vehaero-yaw-sweep {}, yaw {:g} deg, per slice", c.path, a)});
+    }
   }
   return 0;
 }
@@ -219,6 +291,27 @@ void write_tables(const SweepCase& c, const std::string& command, Index nodes) {
   const std::string table = c.output_dir + "/sweep_coefficients.csv";
   aero::write_yaw_sweep_table(table, points, notes);
   aero::write_yaw_sweep_summary(c.output_dir + "/sweep_summary.csv", points, notes);
+  if (c.slices > 0) {  // the sectional table from every finished angle's sections.csv
+    std::vector<std::vector<aero::SweepPoint>> sections;
+    aero::VehicleSlices slices;
+    for (const auto& e : fs::directory_iterator(c.output_dir))
+      if (e.is_directory() && fs::exists(e.path() / "sections.csv")) {
+        aero::SectionalTable t = aero::read_sectional_table((e.path() / "sections.csv").string());
+        slices = t.slices;
+        for (auto& angle : t.sections) sections.push_back(std::move(angle));
+      }
+    if (!sections.empty()) {
+      std::vector<std::string> section_notes = notes;
+      section_notes.push_back(fmt::format(
+          "Per slice: {} equal slices of the truck along x (slice 0 at the front), each slice's loads about "
+          "the CG as coefficients with the vehicle's S and l; they add up to the table's.",
+          slices.count()));
+      aero::write_sectional_table(c.output_dir + "/sweep_sections.csv", slices, sections, c.how.reference,
+                                  section_notes);
+      fmt::print("  sectional loads of {} slices at {} angle(s) in {}/sweep_sections.csv\n", slices.count(),
+                 sections.size(), c.output_dir);
+    }
+  }
   fmt::print("vehaero-yaw-sweep: {} angle(s) in {}\n", points.size(), table);
   fmt::print("  {}\n", aero::describe_fits(table));  // the quasi-steady model's reader and fits
   if (!c.plot_script.empty()) {

@@ -64,10 +64,20 @@ SurfaceLoads FlowLoadIntegrator::integrate(const fv::VectorField& velocity, cons
   }
   auto p = Kokkos::create_mirror_view(pressure);
   Kokkos::deep_copy(p, pressure);
+  pressure_.assign(p.data(), p.data() + p.extent(0));
   SurfaceFields f;
-  f.pressure = p.data();
+  f.pressure = pressure_.data();
   f.wall_shear = NodalVectors::aos(traction_.data());
   return surface_.integrate(f, comm);
+}
+
+SurfaceLoads FlowLoadIntegrator::integrate_last(const SurfaceLoadIntegrator& part,
+                                                const Communicator& comm) const {
+  require(!pressure_.empty(), "flow loads: integrate_last before any integrate");
+  SurfaceFields f;
+  f.pressure = pressure_.data();
+  f.wall_shear = NodalVectors::aos(traction_.data());
+  return part.integrate(f, comm);
 }
 
 }  // namespace vehaero::aero

@@ -60,6 +60,19 @@ LesAerodynamicModel::LesAerodynamicModel(const mesh::Mesh& global, flow::FlowSet
   integrator_ = std::make_unique<aero::FlowLoadIntegrator>(domain_.dm.mesh, domain_.dm.geometry,
                                                            domain_.geometry, options_.vehicle_patches,
                                                            Vec3::Zero(), rho, nu, domain_.dm.num_owned);
+  if (!options_.slices.edges.empty()) {
+    options_.slices.validate("LES model slices");
+    const auto& points = domain_.dm.mesh.points;
+    for (int k = 0; k < options_.slices.count(); ++k) {
+      aero::SurfaceLoadOptions o;
+      o.num_owned = domain_.dm.num_owned;
+      o.owned_mask.resize(points.size());
+      for (std::size_t i = 0; i < points.size(); ++i)
+        o.owned_mask[i] = options_.slices.slice_of(points[i].x()) == k ? 1 : 0;
+      slice_integrators_.emplace_back(domain_.dm.mesh, domain_.dm.geometry, options_.vehicle_patches,
+                                      Vec3::Zero(), std::move(o));
+    }
+  }
 }
 
 LesAerodynamicModel::~LesAerodynamicModel() = default;
@@ -138,6 +151,12 @@ void LesAerodynamicModel::compute_loads() {
                                                       flow_->subgrid_viscosity(), comm_, nodes, traction);
   loads_fluid_ = l.total();
   loads_body_ = aero::fluid_to_body_axes(loads_fluid_, motion_.yaw);
+  sections_body_.clear();
+  for (auto& slice : slice_integrators_) {
+    if (options_.yaw_motion) slice.update_geometry(moving_->positions(), Vec3::Zero());
+    sections_body_.push_back(
+        aero::fluid_to_body_axes(integrator_->integrate_last(slice, comm_).total(), motion_.yaw));
+  }
 }
 
 void LesAerodynamicModel::save_state(std::ostream& out) const {

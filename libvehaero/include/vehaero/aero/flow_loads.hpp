@@ -48,6 +48,10 @@ class FlowLoadIntegrator {
   void update_geometry(const std::vector<Vec3>& points, const Vec3& reference_point) {
     surface_.update_geometry(points, reference_point);
   }
+  /// The loads of the last integrate()'s pressure and traction over the nodes of `part`, an
+  /// integrator of this mesh over some of the same patches' nodes (a slice of the vehicle).
+  /// Collective over `comm`.
+  SurfaceLoads integrate_last(const SurfaceLoadIntegrator& part, const Communicator& comm) const;
   /// The traction of the last integrate() per mesh node (zero away from the patches) [Pa].
   const std::vector<Vec3>& wall_traction() const { return traction_; }
   const SurfaceLoadIntegrator& surface() const { return surface_; }
@@ -58,6 +62,7 @@ class FlowLoadIntegrator {
   SurfaceLoadIntegrator surface_;
   fv::TensorField grad_;
   std::vector<Vec3> traction_;
+  std::vector<Real> pressure_;  // host copy of the last integrate()'s pressure
 };
 
 }  // namespace vehaero::aero

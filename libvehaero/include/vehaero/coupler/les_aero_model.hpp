@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "vehaero/aero/flow_loads.hpp"
+#include "vehaero/aero/sectional_loads.hpp"
 #include "vehaero/coupler/models.hpp"
 #include "vehaero/flow/incompressible_flow.hpp"
 #include "vehaero/flow/partitioned_domain.hpp"
@@ -56,6 +57,9 @@ struct LesAeroOptions {
   motion::KeyFrameOptions key_frames;                   ///< yaw range and spacing
   motion::BlendedYawOptions blend;                      ///< radii of the blended rotation (0: automatic)
   bool yaw_motion = true;                               ///< false: the mesh stays put (translation only)
+  /// When given (edges not empty): the loads of each slice of the vehicle patches as well
+  /// (sectional_loads()); a node's slice is that of its x in the mesh as given (yaw 0).
+  aero::VehicleSlices slices;
 };
 
 class LesAerodynamicModel final : public AerodynamicModel {
@@ -80,6 +84,9 @@ class LesAerodynamicModel final : public AerodynamicModel {
   void save_state(std::ostream& out) const override;
   void restore_state(std::istream& in) override;
 
+  /// Loads of each slice of LesAeroOptions::slices about the CG, body axes, of the last state (empty
+  /// without slices); they add up to loads() to round-off.
+  const std::vector<AeroLoads>& sectional_loads() const { return sections_body_; }
   /// Loads about the CG in the fluid frame's axes (not yawing), of the last state.
   const AeroLoads& loads_fluid_axes() const { return loads_fluid_; }
   const flow::FlowState& state() const { return state_; }
@@ -103,6 +110,8 @@ class LesAerodynamicModel final : public AerodynamicModel {
   std::shared_ptr<motion::KeyFrames> key_frames_;
   std::unique_ptr<flow::IncompressibleFlow> flow_;
   std::unique_ptr<aero::FlowLoadIntegrator> integrator_;
+  std::vector<aero::SurfaceLoadIntegrator> slice_integrators_;
+  std::vector<AeroLoads> sections_body_;
   flow::FlowState state_;
   flow::StepReport report_;
   VehicleMotion motion_;                  // at the state's time
