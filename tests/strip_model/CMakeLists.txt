@@ -1,0 +1,1 @@
+vehaero_add_test(test_strip_model SOURCES test_strip_model.cpp)
