@@ -5,6 +5,7 @@
 #include <csignal>
 #include <fstream>
 #include <limits>
+#include <optional>
 
 #include <fmt/format.h>
 
@@ -89,7 +90,152 @@ void write_snapshot(const fs::path& path, const mesh::Mesh& global, const LesAer
   w.finalize();
 }
 
+// The strip model's calibration: the LES of the truck held straight through the gust, each slice's
+// loads next to its steady loads, and the lag length per slice that fits them best.
+int calibrate_strip_lags(const CrosswindCase& c, const CrosswindRunOptions& options, const Communicator& comm,
+                         LesAerodynamicModel& model, const vehicle::TruckModel& truck,
+                         const aero::StripAerodynamics& strip) {
+  const bool root = comm.rank() == 0;
+  const auto n = static_cast<std::size_t>(strip.count());
+  std::vector<double> time;
+  std::vector<std::vector<double>> les_fy(n), steady_fy(n), speed(n), rows;
+  std::vector<std::string> columns = {"t", "X", "U"};
+  for (std::size_t k = 0; k < n; ++k)
+    for (const char* q : {"Fx_les_", "Fy_les_", "Fz_les_", "Mx_les_", "My_les_", "Mz_les_", "Fy_steady_",
+                          "Mz_steady_", "V_R_", "beta_deg_"})
+      columns.push_back(fmt::format("{}{}", q, k));
+  const auto record = [&] {
+    const auto& sections = model.sectional_loads();
+    if (sections.size() != n) return;  // a restored precursor: its slices come with the first step
+    const VehicleMotion m = straight_motion(truck, c.initial_X, model.state().time);
+    const auto steady = strip.steady(m);
+    time.push_back(m.time);
+    std::vector<double> row = {m.time, m.X, m.U};
+    for (std::size_t k = 0; k < n; ++k) {
+      const AeroLoads& l = sections[k];
+      les_fy[k].push_back(l.force.y());
+      steady_fy[k].push_back(steady[k].steady.force.y());
+      speed[k].push_back(steady[k].air.speed);
+      for (int q = 0; q < 3; ++q) row.push_back(l.force[q]);
+      for (int q = 0; q < 3; ++q) row.push_back(l.moment[q]);
+      row.insert(row.end(), {steady[k].steady.force.y(), steady[k].steady.moment.z(), steady[k].air.speed,
+                             steady[k].air.beta_w * kDeg});
+    }
+    rows.push_back(std::move(row));
+  };
+  const WallTimer wall;
+  record();
+  double next_progress = c.progress_interval;
+  while (model.state().time < c.duration - 1e-9) {
+    const double t = model.state().time;
+    const double dt = std::min({c.max_time_step, model.max_time_step(), c.duration - t});
+    model.advance(straight_motion(truck, c.initial_X, t + dt), dt);
+    record();
+    if (root && model.state().time >= next_progress - 1e-9) {
+      fmt::print("  traversal t {:6.3f} s  Fy {:7.0f} N  Mz {:8.0f} N m  (wall {:.1f} min)\n",
+                 model.state().time, model.loads().force.y(), model.loads().moment.z(), wall.seconds() / 60);
+      std::fflush(stdout);
+      next_progress += c.progress_interval;
+    }
+  }
+  if (!root) return 0;
+  std::vector<aero::LagFit> fits;
+  // Lags up to four truck lengths of travel; the whole traversal is the window.
+  const double max_lag = 4 * c.mesh.truck.length;
+  for (std::size_t k = 0; k < n; ++k)
+    fits.push_back(aero::identify_lag_length(time, steady_fy[k], speed[k], les_fy[k], time.front(),
+                                             time.back(), max_lag));
+  const fs::path csv_path = options.output_dir / "strip_traversal.csv";
+  io::CsvWriter csv(
+      csv_path.string(), columns,
+      {fmt::format("vehaero-crosswind --calibrate-strip {}: the truck held straight at {} m/s through "
+                   "the gust; per slice the LES loads (about the CG, body axes), the steady loads of "
+                   "{}, the slice's V_R and beta_w",
+                   c.path, truck.motion().U, c.reduced.sections)},
+      io::CsvWriter::round_trip);
+  for (const auto& r : rows) csv.write_row(r);
+  csv.close();
+  const fs::path lags = options.output_dir / "strip_lags.toml";
+  aero::write_lag_lengths(
+      lags.string(), fits,
+      {fmt::format(
+           "Lag length per slice (m; tau = d / V_R) of the strip model, identified by vehaero-crosswind "
+           "--calibrate-strip {}",
+           c.path),
+       fmt::format(
+           "from the LES of the truck held straight at {} m/s through the gust, {} nodes, t = {} .. {} s "
+           "({} steps):",
+           truck.motion().U, comm.sum(static_cast<long long>(model.mesh().num_owned)), time.front(),
+           time.back(), time.size()),
+       fmt::format("each slice's side force fitted by least squares with its steady loads of {} lagged.",
+                   fs::path(c.reduced.sections).filename().string()),
+       "rms_residual: of that fit (N); rms_without_lag: the same with no lag (the quasi-steady slice)."});
+  fmt::print("  strip calibration: {} slices, traversal {:.2f} s in {:.1f} min; wrote {} and {}\n", n,
+             time.back() - time.front(), wall.seconds() / 60, csv_path.string(), lags.string());
+  for (std::size_t k = 0; k < n; ++k)
+    fmt::print("    slice {} (x {:+.2f} m): lag length {:.3f} m, rms residual {:.0f} N (no lag: {:.0f} N)\n",
+               k, strip.slices()[k].station, fits[k].lag_length, fits[k].rms_residual,
+               fits[k].rms_without_lag);
+  return 0;
+}
+
 }  // namespace
+
+AeroKind parse_aero_kind(const std::string& name) {
+  if (name == "les") return AeroKind::les;
+  if (name == "quasi-steady") return AeroKind::quasi_steady;
+  if (name == "strip") return AeroKind::strip;
+  throw Error(fmt::format("unknown aerodynamic model '{}' (choose les, quasi-steady or strip)", name));
+}
+
+std::string aero_kind_name(AeroKind kind) {
+  switch (kind) {
+    case AeroKind::quasi_steady:
+      return "quasi-steady";
+    case AeroKind::strip:
+      return "strip";
+    default:
+      return "les";
+  }
+}
+
+void override_speeds(CrosswindCase& c, std::optional<double> vehicle_speed,
+                     std::optional<double> crosswind_speed) {
+  if (vehicle_speed) {
+    require(*vehicle_speed > 0, "the vehicle speed must be positive (got {} m/s)", *vehicle_speed);
+    c.truck.speed_control.target_speed = *vehicle_speed;
+  }
+  if (crosswind_speed) {
+    const auto* step = dynamic_cast<const aero::StepGust*>(c.gust.get());
+    require(step != nullptr, Location{c.path, 0, "crosswind"},
+            "a crosswind speed override needs the step gust (shape = \"step\"), not '{}'", c.gust->name());
+    aero::CrosswindProfile::Parameters p = step->profile().parameters();
+    p.max_speed = *crosswind_speed;
+    c.gust = std::make_shared<aero::StepGust>(aero::CrosswindProfile(p));
+  }
+}
+
+aero::StripAerodynamics make_strip_aerodynamics(const CrosswindCase& c, bool with_lags) {
+  require(!c.reduced.sections.empty(), Location{c.path, 0, "reduced_order"},
+          "the strip model needs [reduced_order] sections (the yaw sweep's sweep_sections.csv)");
+  const aero::SectionalTable table = aero::read_sectional_table(c.reduced.sections);
+  std::vector<double> lags;
+  if (with_lags) {
+    require(!c.reduced.lags.empty(), Location{c.path, 0, "reduced_order"},
+            "the strip model needs [reduced_order] lags (strip_lags.toml of vehaero-crosswind "
+            "--calibrate-strip)");
+    require(fs::exists(c.reduced.lags), Location{c.reduced.lags, 0, ""},
+            "lag lengths not found (vehaero-crosswind --calibrate-strip writes them)");
+    lags = aero::read_lag_lengths(c.reduced.lags);
+    require(static_cast<int>(lags.size()) == table.slices.count(), Location{c.reduced.lags, 0, "lag_length"},
+            "{} lag lengths for the {} slices of {}", lags.size(), table.slices.count(), c.reduced.sections);
+  }
+  aero::StripAerodynamics::Parameters p;
+  p.air_density = c.flow.density;
+  p.reference = table.reference;
+  p.extrapolation_margin = c.reduced.extrapolation_margin;
+  return aero::StripAerodynamics::from_table(table, lags, c.gust, p, c.reduced.degrees);
+}
 
 CrosswindCase read_crosswind_case(const std::string& path) {
   require(fs::exists(path), Location{path, 0, ""}, "case file not found");
@@ -127,13 +273,41 @@ CrosswindCase read_crosswind_case(const std::string& path) {
   c.progress_interval = run.get_real("progress_interval", c.progress_interval, Range::positive());
   if (const auto out = root.optional_table("output"))
     if (out->has("snapshots")) c.snapshots = out->get_reals("snapshots", 0, Range::non_negative());
+  bool has_length = false;
+  if (const auto r = root.optional_table("reduced_order")) {
+    ReducedOrderSettings& ro = c.reduced;
+    const auto file = [&](const char* key) {
+      return r->has(key) ? resolve_case_path(path, r->get_string(key)) : std::string();
+    };
+    ro.coefficients = file("coefficients");
+    ro.sections = file("sections");
+    ro.lags = file("lags");
+    ro.degrees.odd = static_cast<int>(r->get_int("fit_degree_odd", ro.degrees.odd, Range::closed(1, 15)));
+    ro.degrees.even = static_cast<int>(r->get_int("fit_degree_even", ro.degrees.even, Range::closed(0, 14)));
+    ro.reference.area = r->get_real("reference_area", ro.reference.area, Range::positive());
+    has_length = r->has("reference_length");
+    if (has_length) ro.reference.length = r->get_real("reference_length", Range::positive());
+    ro.extrapolation_margin =
+        r->get_real("extrapolation_margin_deg", ro.extrapolation_margin * kDeg, Range::closed(0, 90)) / kDeg;
+    ro.time_step = r->get_real("time_step", ro.time_step, Range{0.0, 0.1, true, false});
+  }
   cf.check_no_unknown_keys();
   c.truck = vehicle::TruckParameters::from_file(c.vehicle_file);
   c.truck.validate();
+  if (!has_length) {
+    const auto& l = c.truck.axle_distance;
+    c.reduced.reference.length = aero::ReferenceGeometry::paper_length(l[0], l[1], l[2]);
+  }
   return c;
 }
 
 int run_crosswind(const CrosswindCase& c, const CrosswindRunOptions& options, const Communicator& comm) {
+  if (options.aero != AeroKind::les) {
+    require(!options.calibrate_strip, "the strip calibration runs the LES (--aero les)");
+    require(options.restart.empty(), "--restart continues an LES run only");
+    // The reduced-order models are serial and cheap: rank 0 runs them.
+    return comm.rank() == 0 ? run_reduced_order_crosswind(c, options) : 0;
+  }
   const bool root = comm.rank() == 0;
   const WallTimer wall;
   fs::create_directories(options.output_dir);
@@ -157,7 +331,13 @@ int run_crosswind(const CrosswindCase& c, const CrosswindRunOptions& options, co
   settings.boundary["vehicle"] =
       c.wall_model ? flow::BoundaryCondition::wall_modelled() : flow::BoundaryCondition::no_slip();
   if (c.upwind_box) settings.convection = aero::upwind_region_ahead_of_truck(domain.domain, domain.truck);
-  LesAerodynamicModel model(domain.mesh, settings, c.les, comm, track);
+  LesAeroOptions les = c.les;
+  std::optional<aero::StripAerodynamics> strip;
+  if (options.calibrate_strip) {  // the LES integrates the loads of the sectional table's slices
+    strip.emplace(make_strip_aerodynamics(c, false));
+    les.slices = aero::read_sectional_table(c.reduced.sections).slices;
+  }
+  LesAerodynamicModel model(domain.mesh, settings, les, comm, track);
   if (root)
     fmt::print("vehaero-crosswind: {}\n  {} nodes on {} rank(s); precursor {} s, coupled run {} s\n", c.title,
                domain.mesh.num_nodes(), comm.size(), c.precursor, c.duration);
@@ -242,6 +422,7 @@ int run_crosswind(const CrosswindCase& c, const CrosswindRunOptions& options, co
     truck.reset(start, model.loads());
     truck.trim_speed_control(model.loads());
   }
+  if (options.calibrate_strip) return calibrate_strip_lags(c, options, comm, model, truck, *strip);
 
   // 2. The coupled run.
   TruckVehicleModel vehicle(std::move(truck));

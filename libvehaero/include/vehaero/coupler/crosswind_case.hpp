@@ -20,11 +20,19 @@
 //                 run), max_time_step = 0.01 (s; the flow's Courant limit may take less),
 //                 output_interval = 0.01 (s), progress_interval = 0.1 (s)
 //   [output]      snapshots = [0.2, 0.88, 2.0, 2.87, 4.0] (s; CGNS files of the moved mesh)
+//   [reduced_order]  the models of the same case without the LES (CrosswindRunOptions::aero) and the
+//                 strip model's calibration: coefficients (the whole vehicle's table, quasi-steady),
+//                 sections (the yaw sweep's sweep_sections.csv, strip), lags (the lag lengths per slice
+//                 that calibrate_strip writes), fit_degree_odd = 5, fit_degree_even = 4,
+//                 reference_area = 9.525 (m^2, the quasi-steady table's), reference_length (m; default
+//                 the paper's l of the vehicle), extrapolation_margin_deg = 10, time_step = 1e-3 (s)
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "vehaero/aero/strip_model.hpp"
 #include "vehaero/aero/traversing_gust.hpp"
 #include "vehaero/core/parallel.hpp"
 #include "vehaero/coupler/les_aero_model.hpp"
@@ -33,6 +41,15 @@
 #include "vehaero/vehicle/truck_parameters.hpp"
 
 namespace vehaero::coupler {
+
+/// The [reduced_order] table: files (resolved against the case file; read when a run needs them).
+struct ReducedOrderSettings {
+  std::string coefficients, sections, lags;
+  aero::FitDegrees degrees;
+  aero::ReferenceGeometry reference{9.525, 0};                          ///< of the whole-vehicle table
+  double extrapolation_margin = 10.0 * 3.14159265358979323846 / 180.0;  ///< rad
+  double time_step = 1e-3;                                              ///< s
+};
 
 struct CrosswindCase {
   std::string path, title;
@@ -48,20 +65,50 @@ struct CrosswindCase {
   double precursor = 1.5, duration = 6.0, max_time_step = 0.01, output_interval = 0.01,
          progress_interval = 0.1;
   std::vector<double> snapshots{0.2, 0.88, 2.0, 2.87, 4.0};
+  ReducedOrderSettings reduced;
 };
 
 /// Reads and checks the case (and the vehicle file it names) before anything is written.
 CrosswindCase read_crosswind_case(const std::string& path);
+
+/// The aerodynamic side of a crosswind run: the LES, or a reduced-order model of [reduced_order].
+enum class AeroKind { les, quasi_steady, strip };
+/// "les" | "quasi-steady" | "strip" (throws vehaero::Error naming the choices otherwise).
+AeroKind parse_aero_kind(const std::string& name);
+std::string aero_kind_name(AeroKind kind);
+
+/// The case with the vehicle's target speed and the step gust's V_CW,max replaced (either may be
+/// absent); throws vehaero::Error when the gust is not a step and a crosswind speed is given.
+void override_speeds(CrosswindCase& c, std::optional<double> vehicle_speed,
+                     std::optional<double> crosswind_speed);
+
+/// The strip model of the case: the sectional table of [reduced_order] sections with its reference
+/// S, l, the case's air density and gust, and (when `with_lags`) the lag lengths of [reduced_order]
+/// lags. Errors name the files.
+aero::StripAerodynamics make_strip_aerodynamics(const CrosswindCase& c, bool with_lags);
 
 struct CrosswindRunOptions {
   std::filesystem::path output_dir = "crosswind_output";
   /// A checkpoint to continue from (the base name, without ".<rank>of<size>"); empty: the precursor's
   /// checkpoint in output_dir is reused when it belongs to this case, else the precursor runs.
   std::string restart;
+  AeroKind aero = AeroKind::les;
+  /// The strip model's calibration instead of the coupled run: the LES of the truck held straight at
+  /// its speed through the gust (no driver, no yaw), the loads of the sectional table's slices every
+  /// step (strip_traversal.csv), and the lag length per slice identified from them
+  /// (aero::identify_lag_length on each slice's side force: strip_lags.toml).
+  bool calibrate_strip = false;
 };
 
 /// Runs the case; returns the process exit status (0, or 128 + signal when stopped by SIGINT /
 /// SIGTERM after writing a checkpoint). Collective over `comm`.
 int run_crosswind(const CrosswindCase& c, const CrosswindRunOptions& options, const Communicator& comm);
+
+/// The coupled run with a reduced-order model (options.aero quasi-steady or strip): no mesh, no
+/// precursor; the truck starts straight under the model's loads at t = 0 and runs for the case's
+/// duration with [reduced_order] time_step. Writes coupled_<model>.csv (the columns of coupled.csv)
+/// and coupled_<model>_summary.toml (peaks, wall time). Returns 0. run_crosswind calls it for those
+/// models.
+int run_reduced_order_crosswind(const CrosswindCase& c, const CrosswindRunOptions& options);
 
 }  // namespace vehaero::coupler
