@@ -68,8 +68,8 @@ struct Coupled {
   std::shared_ptr<CgTrack> track = std::make_shared<CgTrack>();
   LesAerodynamicModel aero;
   TruckVehicleModel vehicle;
-  explicit Coupled(const Communicator& comm)
-      : aero(tiny_truck(), truck_settings(track), LesAeroOptions{}, comm, track), vehicle(make_vehicle()) {}
+  explicit Coupled(const Communicator& comm, const LesAeroOptions& options = {})
+      : aero(tiny_truck(), truck_settings(track), options, comm, track), vehicle(make_vehicle()) {}
 };
 
 constexpr double kDt = 5e-3;
@@ -147,4 +147,33 @@ TEST_CASE("a coupled LES run continued from saved states equals the uninterrupte
   CHECK(ma.Y == mc.Y);
   CHECK(whole.aero.state().mesh_positions == second.aero.state().mesh_positions);
   CHECK(std::abs(ma.yaw) > 0);  // the mesh moved, so lost positions would show
+}
+
+TEST_CASE("the loads of the vehicle's slices add up to the vehicle's, the mesh yawing",
+          "[coupler][les][mpi]") {
+  LesAeroOptions options;
+  options.slices = aero::VehicleSlices::uniform(4.3, -7.7, 6);  // the default truck's front and rear
+  Coupled c(Communicator::world(), options);
+  CoupledRun run(c.aero, c.vehicle, {kDt, 12 * kDt});
+  run.initialize();
+  while (run.ongoing()) {
+    run.step();
+    const auto& sections = c.aero.sectional_loads();
+    REQUIRE(sections.size() == 6);
+    AeroLoads sum;
+    int loaded = 0;
+    for (const auto& l : sections) {
+      REQUIRE(finite(l));
+      sum.force += l.force;
+      sum.moment += l.moment;
+      if (std::abs(l.force.y()) > 1e-3 * std::abs(c.aero.loads().force.y())) ++loaded;
+    }
+    // Each surface node is in exactly one slice: the sums differ from the whole by the order of the
+    // additions only (round-off of the largest nodal terms, far below 1e-10 of the load).
+    const AeroLoads& whole = c.aero.loads();
+    CHECK((sum.force - whole.force).norm() <= 1e-10 * whole.force.norm());
+    CHECK((sum.moment - whole.moment).norm() <= 1e-10 * whole.force.norm() * 12.0);
+    CHECK(loaded >= 3);  // the side force is spread along the truck, not in one slice
+  }
+  CHECK(std::abs(c.vehicle.motion().yaw) > 0);
 }

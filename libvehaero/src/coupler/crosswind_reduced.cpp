@@ -60,12 +60,14 @@ int run_reduced_order_crosswind(const CrosswindCase& c, const CrosswindRunOption
       csv_path.string(), crosswind_columns(),
       crosswind_comments(fmt::format("vehaero-crosswind --aero {} time series of {}", kind, c.path)),
       io::CsvWriter::round_trip);
-  Peak Y, yaw, yaw_rate, A, Fy, Mz;
+  Peak Y, yaw, yaw_rate, A, Fy, Mz, beta;
   long rows = 0;
   std::vector<double> row;
   run.add_observer([&](const StepRecord& r) {
     const auto& st = tm.state();
     const double vcw = c.gust->velocity(st.X, r.time);
+    const aero::RelativeAir air = aero::relative_air(r.motion, 0.0, vcw);
+    beta.offer(air.beta_w, r.time);
     Y.offer(st.Y, r.time);
     yaw.offer(st.yaw, r.time);
     yaw_rate.offer(st.yaw_rate, r.time);
@@ -74,7 +76,7 @@ int run_reduced_order_crosswind(const CrosswindCase& c, const CrosswindRunOption
     Mz.offer(r.loads.moment.z(), r.time);
     // Rows at the first step at or after k * output_interval, as the LES run's.
     if (r.time >= static_cast<double>(rows) * c.output_interval - 1e-9 || r.time >= c.duration - 1e-9) {
-      crosswind_row(r.time, tm, aero::relative_air(r.motion, 0.0, vcw), vcw, r.loads, row);
+      crosswind_row(r.time, tm, air, vcw, r.loads, row);
       csv.write_row(row);
       ++rows;
     }
@@ -100,6 +102,8 @@ int run_reduced_order_crosswind(const CrosswindCase& c, const CrosswindRunOption
                    A.time);
   o << fmt::format("peak_side_force_N = {:.3f}\npeak_side_force_t = {:.4f}\n", Fy.value, Fy.time);
   o << fmt::format("peak_yaw_moment_Nm = {:.3f}\npeak_yaw_moment_t = {:.4f}\n", Mz.value, Mz.time);
+  o << fmt::format("peak_beta_w_deg = {:.4f}  # at the CG\npeak_beta_w_t = {:.4f}\n", beta.value * kDeg,
+                   beta.time);
   f.commit();
   fmt::print("vehaero-crosswind --aero {}: {} steps of {} s in {:.3f} s; wrote {} and {}\n", kind,
              run.steps(), c.reduced.time_step, seconds, csv_path.string(), summary.string());
