@@ -4,6 +4,7 @@
 #include <catch2/catch_approx.hpp>
 #include <catch2/catch_test_macros.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -221,4 +222,44 @@ TEST_CASE("slices and the sectional table", "[strip]") {
   CHECK(t.points[1].coefficient[1][2] == 3.0);
   REQUIRE(t.sections.size() == 3);
   CHECK(t.sections[2][1].mean_loads.force.y() == 3.0);
+}
+
+TEST_CASE("a slice's wind window and lag are identified back from a response they made", "[strip]") {
+  // The truth: slice -3 m with a wind window of 6 m and a lag length of 2 m driven through the
+  // paper's gust with 20 m cosine edges at constant speed. The identification (windows every 0.5 m)
+  // must find both, and without a window the fit must be clearly worse.
+  const auto wind = std::make_shared<aero::StepGust>(paper_wind(20.0));
+  aero::StripAerodynamics truth({{-3.0, provisional_table(), 2.0, 6.0}}, wind, paper_reference());
+  StripAeroModel model(truth);
+  std::vector<VehicleMotion> motions;
+  std::vector<double> target;
+  VehicleMotion m;
+  m.U = 25.1;
+  const double dt = 2e-3;
+  model.initialize(m);
+  motions.push_back(m);
+  target.push_back(model.slice_loads()[0].force.y());
+  for (int i = 1; i <= 2000; ++i) {
+    m.time = i * dt;
+    m.X = m.U * m.time;
+    model.advance(m, dt);
+    motions.push_back(m);
+    target.push_back(model.slice_loads()[0].force.y());
+  }
+  const aero::StripAerodynamics blank = truth.with_wind_window(0, 0.0);
+  const aero::SliceFit fit =
+      aero::identify_slice_response(blank, 0, motions, target, 0.0, 4.0, 20.0, 0.5, 20.0);
+  CHECK(fit.wind_window == 6.0);
+  // The lag found at the true window: as exact as in the step test (the target is the model's own).
+  CHECK(fit.lag.lag_length == Approx(2.0).epsilon(1e-5));
+  const double peak = *std::max_element(target.begin(), target.end());
+  CHECK(fit.lag.rms_residual < 1e-6 * peak);
+  CHECK(fit.rms_point_wind > 1e-3 * peak);
+  // A window over a uniform wind changes nothing.
+  aero::StripAerodynamics wide({{0.0, provisional_table(), 0.0, 5.0}},
+                               std::make_shared<SwitchedWind>(0.0, 20.0), paper_reference());
+  aero::StripAerodynamics point({{0.0, provisional_table(), 0.0, 0.0}},
+                                std::make_shared<SwitchedWind>(0.0, 20.0), paper_reference());
+  m.time = 1.0;
+  CHECK(wide.steady(m)[0].crosswind == point.steady(m)[0].crosswind);
 }

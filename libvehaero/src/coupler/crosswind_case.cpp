@@ -98,6 +98,7 @@ int calibrate_strip_lags(const CrosswindCase& c, const CrosswindRunOptions& opti
   const bool root = comm.rank() == 0;
   const auto n = static_cast<std::size_t>(strip.count());
   std::vector<double> time;
+  std::vector<VehicleMotion> motions;
   std::vector<std::vector<double>> les_fy(n), steady_fy(n), speed(n), rows;
   std::vector<std::string> columns = {"t", "X", "U"};
   for (std::size_t k = 0; k < n; ++k)
@@ -110,6 +111,7 @@ int calibrate_strip_lags(const CrosswindCase& c, const CrosswindRunOptions& opti
     const VehicleMotion m = straight_motion(truck, c.initial_X, model.state().time);
     const auto steady = strip.steady(m);
     time.push_back(m.time);
+    motions.push_back(m);
     std::vector<double> row = {m.time, m.X, m.U};
     for (std::size_t k = 0; k < n; ++k) {
       const AeroLoads& l = sections[k];
@@ -139,12 +141,13 @@ int calibrate_strip_lags(const CrosswindCase& c, const CrosswindRunOptions& opti
     }
   }
   if (!root) return 0;
-  std::vector<aero::LagFit> fits;
-  // Lags up to four truck lengths of travel; the whole traversal is the window.
-  const double max_lag = 4 * c.mesh.truck.length;
+  std::vector<aero::SliceFit> fits;
+  // Lags and wind windows up to four truck lengths (windows in steps of 0.5 m); the whole traversal
+  // is the window of the fit.
+  const double max_length = 4 * c.mesh.truck.length;
   for (std::size_t k = 0; k < n; ++k)
-    fits.push_back(aero::identify_lag_length(time, steady_fy[k], speed[k], les_fy[k], time.front(),
-                                             time.back(), max_lag));
+    fits.push_back(aero::identify_slice_response(strip, static_cast<int>(k), motions, les_fy[k], time.front(),
+                                                 time.back(), max_length, 0.5, max_length));
   const fs::path csv_path = options.output_dir / "strip_traversal.csv";
   io::CsvWriter csv(
       csv_path.string(), columns,
@@ -156,11 +159,11 @@ int calibrate_strip_lags(const CrosswindCase& c, const CrosswindRunOptions& opti
   for (const auto& r : rows) csv.write_row(r);
   csv.close();
   const fs::path lags = options.output_dir / "strip_lags.toml";
-  aero::write_lag_lengths(
+  aero::write_strip_calibration(
       lags.string(), fits,
       {fmt::format(
-           "Lag length per slice (m; tau = d / V_R) of the strip model, identified by vehaero-crosswind "
-           "--calibrate-strip {}",
+           "Lag length (m; tau = d / V_R) and wind window (m; the crosswind averaged over +- w) per slice "
+           "of the strip model, identified by vehaero-crosswind --calibrate-strip {}",
            c.path),
        fmt::format(
            "from the LES of the truck held straight at {} m/s through the gust, {} nodes, t = {} .. {} s "
@@ -169,13 +172,17 @@ int calibrate_strip_lags(const CrosswindCase& c, const CrosswindRunOptions& opti
            time.back(), time.size()),
        fmt::format("each slice's side force fitted by least squares with its steady loads of {} lagged.",
                    fs::path(c.reduced.sections).filename().string()),
-       "rms_residual: of that fit (N); rms_without_lag: the same with no lag (the quasi-steady slice)."});
+       "rms_residual: of that fit (N); rms_point_wind: the best lag without a window; rms_without_lag: the "
+       "window without a lag."});
   fmt::print("  strip calibration: {} slices, traversal {:.2f} s in {:.1f} min; wrote {} and {}\n", n,
              time.back() - time.front(), wall.seconds() / 60, csv_path.string(), lags.string());
   for (std::size_t k = 0; k < n; ++k)
-    fmt::print("    slice {} (x {:+.2f} m): lag length {:.3f} m, rms residual {:.0f} N (no lag: {:.0f} N)\n",
-               k, strip.slices()[k].station, fits[k].lag_length, fits[k].rms_residual,
-               fits[k].rms_without_lag);
+    fmt::print(
+        "    slice {} (x {:+.2f} m): wind window {:.1f} m, lag length {:.3f} m, rms residual {:.0f} N (no "
+        "window: "
+        "{:.0f} N)\n",
+        k, strip.slices()[k].station, fits[k].wind_window, fits[k].lag.lag_length, fits[k].lag.rms_residual,
+        fits[k].rms_point_wind);
   return 0;
 }
 
@@ -219,22 +226,24 @@ aero::StripAerodynamics make_strip_aerodynamics(const CrosswindCase& c, bool wit
   require(!c.reduced.sections.empty(), Location{c.path, 0, "reduced_order"},
           "the strip model needs [reduced_order] sections (the yaw sweep's sweep_sections.csv)");
   const aero::SectionalTable table = aero::read_sectional_table(c.reduced.sections);
-  std::vector<double> lags;
+  aero::StripCalibration cal;
   if (with_lags) {
     require(!c.reduced.lags.empty(), Location{c.path, 0, "reduced_order"},
             "the strip model needs [reduced_order] lags (strip_lags.toml of vehaero-crosswind "
             "--calibrate-strip)");
     require(fs::exists(c.reduced.lags), Location{c.reduced.lags, 0, ""},
             "lag lengths not found (vehaero-crosswind --calibrate-strip writes them)");
-    lags = aero::read_lag_lengths(c.reduced.lags);
-    require(static_cast<int>(lags.size()) == table.slices.count(), Location{c.reduced.lags, 0, "lag_length"},
-            "{} lag lengths for the {} slices of {}", lags.size(), table.slices.count(), c.reduced.sections);
+    cal = aero::read_strip_calibration(c.reduced.lags);
+    require(static_cast<int>(cal.lag_length.size()) == table.slices.count(),
+            Location{c.reduced.lags, 0, "lag_length"}, "{} lag lengths for the {} slices of {}",
+            cal.lag_length.size(), table.slices.count(), c.reduced.sections);
   }
   aero::StripAerodynamics::Parameters p;
   p.air_density = c.flow.density;
   p.reference = table.reference;
   p.extrapolation_margin = c.reduced.extrapolation_margin;
-  return aero::StripAerodynamics::from_table(table, lags, c.gust, p, c.reduced.degrees);
+  return aero::StripAerodynamics::from_table(table, cal.lag_length, c.gust, p, c.reduced.degrees,
+                                             cal.wind_window);
 }
 
 CrosswindCase read_crosswind_case(const std::string& path) {

@@ -4,7 +4,10 @@
 // per slice.
 //
 // Slice k (aero/sectional_loads.hpp) sees the air at its own station x_k on the body x axis: the
-// crosswind at its earth position X + x_k cos(psi) (the gust front reaches the cab first) and the
+// crosswind at its earth position X_k = X + x_k cos(psi) (the gust front reaches the cab first), or
+// its mean over [X_k - w_k, X_k + w_k] with a wind window w_k (m) when the flow spreads the gust's
+// influence along the road (an incompressible flow feels a crosswind before it arrives: in the LES the
+// loads of a slice rise ahead of the gust's arrival at it), and the
 // velocity of that point, (U, V + r x_k) in body axes (a yawing vehicle's front and rear move
 // sideways in opposite directions). Its steady loads S_k follow from its sectional coefficients at
 // its own aerodynamic yaw angle beta_k and relative speed V_R,k (Eqs. 12-13 with the vehicle's S
@@ -17,9 +20,9 @@
 // The vehicle's loads are the sum of the slices'. One slice at x = 0 with the whole vehicle's
 // coefficients and no lag is the quasi-steady model exactly.
 //
-// The lag lengths are identified from an LES of a gust traversal at fixed vehicle motion
-// (identify_lag_length): the lag that makes the filtered steady loads of a slice best match that
-// slice's LES loads in the least-squares sense.
+// The wind windows and lag lengths are identified from an LES of a gust traversal at fixed vehicle
+// motion (identify_slice_response): the pair that makes the lagged steady loads of a slice best match
+// that slice's LES loads in the least-squares sense.
 #include <memory>
 #include <string>
 #include <vector>
@@ -34,7 +37,8 @@ namespace vehaero::aero {
 struct StripSlice {
   double station = 0;  ///< body x (m) where the slice sees the air
   AeroCoefficientTable table;
-  double lag_length = 0;  ///< d_k (m); 0: no lag (quasi-steady slice)
+  double lag_length = 0;   ///< d_k (m); 0: no lag (quasi-steady slice)
+  double wind_window = 0;  ///< w_k (m): the crosswind averaged over X_k +- w_k; 0: its value at X_k
 };
 
 /// What one slice computes at one instant (for output and calibration).
@@ -53,14 +57,19 @@ class StripAerodynamics {
   StripAerodynamics(std::vector<StripSlice> slices, std::shared_ptr<const GustShape> wind, Parameters p);
 
   /// The slices of a sectional table (stations at the slices' centres), fitted with `degrees`, with
-  /// the given lag lengths (one per slice, or empty: no lag). Throws when the counts differ.
+  /// the given lag lengths and wind windows (one per slice, or empty: none). Throws when the counts
+  /// differ.
   static StripAerodynamics from_table(const SectionalTable& table, const std::vector<double>& lag_lengths,
                                       std::shared_ptr<const GustShape> wind, Parameters p,
-                                      FitDegrees degrees = {});
+                                      FitDegrees degrees = {}, const std::vector<double>& wind_windows = {});
 
   /// The steady state of every slice for the motion `m` at m.time; throws vehaero::Error (naming the
   /// slice and the table) when a slice's |beta_k| leaves its table's range by more than the margin.
   std::vector<StripSliceState> steady(const VehicleMotion& m) const;
+  /// The same for slice k alone.
+  StripSliceState steady_slice(int k, const VehicleMotion& m) const;
+  /// The same model with slice k's wind window replaced (for the identification).
+  StripAerodynamics with_wind_window(int k, double window) const;
 
   /// One lag step of dt > 0 of slice k: from `loads` (at t_n) towards `steady` (S_k at t_n+1) with
   /// V_R,k at t_n+1.
@@ -98,12 +107,30 @@ LagFit identify_lag_length(const std::vector<double>& t, const std::vector<doubl
                            const std::vector<double>& relative_speed, const std::vector<double>& target,
                            double t_from, double t_to, double max_lag_length);
 
-/// Lag lengths per slice, as a small TOML file:
-///   lag_length = [d_0, d_1, ...]   # m
-/// plus optional information keys rms_residual, rms_without_lag (arrays) and source (string).
-/// Errors name the file and key.
-std::vector<double> read_lag_lengths(const std::string& path);
-void write_lag_lengths(const std::string& path, const std::vector<LagFit>& fits,
-                       const std::vector<std::string>& comments);
+struct SliceFit {
+  double wind_window = 0;     ///< w (m)
+  LagFit lag;                 ///< the lag length at that window and the rms residual of the pair
+  double rms_point_wind = 0;  ///< the rms residual of the best lag with no window (w = 0)
+};
+
+/// The wind window w in [0, max_window] (steps of window_step, then the best lag length for each by
+/// identify_lag_length) that fits slice k's steady side force, lagged, to `target_side_force`
+/// (the slice's LES side force at `motions`) over [t_from, t_to]. Errors as identify_lag_length's.
+SliceFit identify_slice_response(const StripAerodynamics& model, int k,
+                                 const std::vector<VehicleMotion>& motions,
+                                 const std::vector<double>& target_side_force, double t_from, double t_to,
+                                 double max_window, double window_step, double max_lag_length);
+
+/// The calibration of the slices, a small TOML file:
+///   lag_length = [d_0, d_1, ...]    # m
+///   wind_window = [w_0, w_1, ...]   # m (optional: zeros)
+/// plus information arrays rms_residual, rms_without_lag, rms_point_wind, samples. Errors name the
+/// file and key.
+struct StripCalibration {
+  std::vector<double> lag_length, wind_window;
+};
+StripCalibration read_strip_calibration(const std::string& path);
+void write_strip_calibration(const std::string& path, const std::vector<SliceFit>& fits,
+                             const std::vector<std::string>& comments);
 
 }  // namespace vehaero::aero
