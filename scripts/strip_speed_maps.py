@@ -4,13 +4,13 @@ model of a coupled case (vehaero-crosswind --aero strip | quasi-steady, --vehicl
 --crosswind-speed): peak lateral deviation, peak yaw rate and steering-wheel amplitude (largest |A|).
 
     strip_speed_maps.py CASE.toml --build build --output-dir D [--aero strip] [--end-time 10]
-        [--vehicle-speeds 15:35:2.5] [--crosswind-speeds 10:30:2.5]
+        [--vehicle-speeds 15:35:2.5] [--crosswind-speeds 10:30:2.5] [--replot]
 
 Runs the app once per pair (in D/runs/), writes D/speed_map_<aero>.csv (one row per pair: speeds,
 the three peaks, the largest |beta_w| at the CG, status) and D/speed_map_<aero>.png. A pair the
 model refuses (an aerodynamic yaw angle beyond its table and the allowed extrapolation) is a blank
-cell. Cells with |beta_w| beyond the sweep's 45 deg (extrapolated) are hatched; the calibration
-point of the lags is marked.
+cell. Cells with |beta_w| beyond the sweep's 45 deg (extrapolated) are marked x; the calibration
+point of the lags is marked. --replot draws the figure again from D/speed_map_<aero>.csv.
 """
 import argparse
 import os
@@ -50,12 +50,14 @@ def main():
     p.add_argument("--crosswind-speeds", default="10:30:2.5")
     p.add_argument("--sweep-limit-deg", type=float, default=45.0, help="largest yaw angle of the sweep")
     p.add_argument("--calibrated", default="25.1,25.1", help="vehicle, crosswind speed of the calibration")
+    p.add_argument("--replot", action="store_true", help="only redraw the figure from the CSV")
     a = p.parse_args()
     app = os.path.join(a.build, "apps", "vehaero-crosswind")
     stem = a.aero.replace("-", "_")
     U, W = grid(a.vehicle_speeds), grid(a.crosswind_speeds)
     rows = []
-    for u in U:
+    out = os.path.join(a.output_dir, f"speed_map_{stem}.csv")
+    for u in ([] if a.replot else U):
         for w in W:
             d = os.path.join(a.output_dir, "runs", f"U{u:g}_W{w:g}")
             cmd = [app, a.case, "--aero", a.aero, "--vehicle-speed", f"{u:g}", "--crosswind-speed", f"{w:g}",
@@ -69,10 +71,12 @@ def main():
             rows.append([u, w, abs(s["peak_deviation_Y"]), abs(s["peak_yaw_rate_deg_s"]),
                          abs(s["peak_steering_wheel_deg"]), abs(s["peak_beta_w_deg"]), 0])
             print(f"U {u:g} W {w:g}: |Y| {rows[-1][2]:.2f} m, |r| {rows[-1][3]:.2f} deg/s, |A| {rows[-1][4]:.1f} deg")
+    if a.replot:
+        rows = np.loadtxt(out, delimiter=",", comments="#", skiprows=2)
+        U, W = np.unique(rows[:, 0]), np.unique(rows[:, 1])
     rows = np.array(rows)
     os.makedirs(a.output_dir, exist_ok=True)
-    out = os.path.join(a.output_dir, f"speed_map_{stem}.csv")
-    with open(out, "w") as f:
+    with open(out if not a.replot else os.devnull, "w") as f:
         f.write(f"# {a.aero} model of {a.case}, {a.end_time:g} s runs (scripts/strip_speed_maps.py); "
                 "status 1: refused (yaw angle beyond the table)\n")
         f.write("vehicle_speed,crosswind_speed,peak_deviation_m,peak_yaw_rate_deg_s,steering_amplitude_deg,"
@@ -95,15 +99,16 @@ def main():
         beta = rows[:, 5].reshape(len(U), len(W)).T
         im = ax.pcolormesh(U, W, z, shading="nearest", cmap="viridis")
         fig.colorbar(im, ax=ax)
-        ax.contourf(U, W, np.where(beta > a.sweep_limit_deg, 1.0, np.nan), levels=[0.5, 1.5], colors="none",
-                    hatches=["//"])
+        uu, ww = np.meshgrid(U, W)
+        beyond = beta > a.sweep_limit_deg
+        ax.plot(uu[beyond], ww[beyond], "wx", ms=6, label=f"|beta_w| > {a.sweep_limit_deg:g} deg")
         ax.plot(*cal, "r*", ms=12, label="calibration (LES)")
         ax.set_xlabel("vehicle speed U (m/s)")
         ax.set_ylabel("crosswind speed V_cw,max (m/s)")
         ax.set_title(label, fontsize=10)
     axes[0].legend(loc="upper right", fontsize=8)
-    fig.suptitle(f"{a.aero} model, {a.end_time:g} s runs; hatched: |beta_w| > {a.sweep_limit_deg:g} deg "
-                 "(beyond the sweep); blank: refused", fontsize=10)
+    fig.suptitle(f"{a.aero} model, {a.end_time:g} s runs; x: |beta_w| at the CG > {a.sweep_limit_deg:g} deg "
+                 "(beyond the sweep, extrapolated); blank: refused", fontsize=10)
     fig.tight_layout()
     png = os.path.join(a.output_dir, f"speed_map_{stem}.png")
     fig.savefig(png, dpi=110)
