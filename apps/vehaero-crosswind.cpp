@@ -12,7 +12,7 @@
 // the step in progress with everything written. Runs on any number of MPI ranks.
 // --aero quasi-steady | strip: the same case with a reduced-order model of [reduced_order] instead of
 // the LES (no mesh; D/coupled_<model>.csv and its summary). --calibrate-strip: the LES of the truck
-// held straight through the gust and the strip model's lag per slice (D/strip_traversal.csv,
+// held straight through the gust and the strip model's wind window and lag per slice (D/strip_traversal.csv,
 // D/strip_lags.toml). --vehicle-speed, --crosswind-speed: override the truck's target speed and the
 // step gust's V_CW,max (the speed maps of the strip model).
 #include <fmt/format.h>
@@ -41,7 +41,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"les", "quasi-steady", "strip"}))
       ->capture_default_str();
   app.add_flag("--calibrate-strip", calibrate_strip,
-               "LES gust traversal at fixed motion and the strip model's lag per slice");
+               "LES gust traversal at fixed motion and the strip model's window and lag per slice");
   app.add_option("--vehicle-speed", vehicle_speed, "override the truck's target speed (m/s)")
       ->check(CLI::PositiveNumber);
   app.add_option("--crosswind-speed", crosswind_speed, "override the gust's max_speed (m/s)")

@@ -363,10 +363,12 @@ int main(int argc, char** argv) {
     return 1;
   }
   try {
-    mesh::TruckInDuct duct = mesh::make_truck_in_duct(c.mesh);
-    mesh::renumber_nodes(duct.mesh, mesh::reverse_cuthill_mckee(duct.mesh));
+    // Handlers first: a signal during the mesh generation (seconds on a loaded machine) then stops
+    // the run after its first step with a checkpoint instead of killing it without one.
     std::signal(SIGINT, request_stop);
     std::signal(SIGTERM, request_stop);
+    mesh::TruckInDuct duct = mesh::make_truck_in_duct(c.mesh);
+    mesh::renumber_nodes(duct.mesh, mesh::reverse_cuthill_mckee(duct.mesh));
     Progress progress;
     for (std::size_t i = 0; i < c.angles_deg.size(); ++i) {
       const double a = c.angles_deg[i];

@@ -22,8 +22,8 @@
 //   [output]      snapshots = [0.2, 0.88, 2.0, 2.87, 4.0] (s; CGNS files of the moved mesh)
 //   [reduced_order]  the models of the same case without the LES (CrosswindRunOptions::aero) and the
 //                 strip model's calibration: coefficients (the whole vehicle's table, quasi-steady),
-//                 sections (the yaw sweep's sweep_sections.csv, strip), lags (the lag lengths per slice
-//                 that calibrate_strip writes), fit_degree_odd = 5, fit_degree_even = 4,
+//                 sections (the yaw sweep's sweep_sections.csv, strip), lags (the wind windows and lag
+//                 lengths per slice that calibrate_strip writes), fit_degree_odd = 5, fit_degree_even = 4,
 //                 reference_area = 9.525 (m^2, the quasi-steady table's), reference_length (m; default
 //                 the paper's l of the vehicle), extrapolation_margin_deg = 10, time_step = 1e-3 (s)
 #include <filesystem>
@@ -83,8 +83,8 @@ void override_speeds(CrosswindCase& c, std::optional<double> vehicle_speed,
                      std::optional<double> crosswind_speed);
 
 /// The strip model of the case: the sectional table of [reduced_order] sections with its reference
-/// S, l, the case's air density and gust, and (when `with_lags`) the lag lengths of [reduced_order]
-/// lags. Errors name the files.
+/// S, l, the case's air density and gust, and (when `with_lags`) the wind windows and lag lengths of
+/// [reduced_order] lags. Errors name the files.
 aero::StripAerodynamics make_strip_aerodynamics(const CrosswindCase& c, bool with_lags);
 
 struct CrosswindRunOptions {
@@ -95,8 +95,8 @@ struct CrosswindRunOptions {
   AeroKind aero = AeroKind::les;
   /// The strip model's calibration instead of the coupled run: the LES of the truck held straight at
   /// its speed through the gust (no driver, no yaw), the loads of the sectional table's slices every
-  /// step (strip_traversal.csv), and the lag length per slice identified from them
-  /// (aero::identify_lag_length on each slice's side force: strip_lags.toml).
+  /// step (strip_traversal.csv), and the wind window and lag length per slice identified from them
+  /// (aero::identify_slice_response on each slice's side force: strip_lags.toml).
   bool calibrate_strip = false;
 };
 
