@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 #include <limits>
 #include <optional>
 #include <string>
@@ -21,6 +22,7 @@
 #include "vehaero/core/timer.hpp"
 #include "vehaero/flow/flow_checkpoint.hpp"
 #include "vehaero/flow/incompressible_flow.hpp"
+#include "vehaero/flow/statistics.hpp"
 #include "vehaero/fv/geometry.hpp"
 #include "vehaero/io/cgns.hpp"
 #include "vehaero/io/csv_writer.hpp"
@@ -33,6 +35,7 @@ namespace {
 /// A node field gathered to rank 0 in global order (component c of a vector field), empty
 /// elsewhere. `data` points at one contiguous component array over the local nodes.
 std::vector<Real> gather(const flow::FlowDomain& d, const Real* data) {
+  if (d.folded) return d.folded->expand(std::vector<Real>(data, data + d.geometry.num_nodes));
   if (!d.dm) return std::vector<Real>(data, data + d.geometry.num_nodes);
   return io::gather_node_field(*d.dm, data, 1, 0);
 }
@@ -106,8 +109,12 @@ ProbeSet locate_probes(const std::vector<flow::ProbeSpec>& probes, const flow::F
     }
     s.node.push_back(best);
     Index local = -1;
-    for (Index n = 0; n < d.geometry.num_owned; ++n)
-      if (d.local_to_global[static_cast<std::size_t>(n)] == best) local = n;
+    if (d.folded) {  // the solver's node is the folded node of the nearest mesh node
+      local = d.folded->node_map[static_cast<std::size_t>(best)];
+    } else {
+      for (Index n = 0; n < d.geometry.num_owned; ++n)
+        if (d.local_to_global[static_cast<std::size_t>(n)] == best) local = n;
+    }
     s.local.push_back(local);
   }
   return s;
@@ -259,6 +266,75 @@ std::string format_seconds(double s) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// Initial fields ([run] initial_field, flow/flow_case.hpp).
+
+std::function<Vec3(const Vec3&)> initial_velocity_field(const flow::FlowCase& c, const flow::FlowDomain& d) {
+  const Vec3 u0 = c.initial_velocity;
+  const Real a = c.initial_perturbation * u0.norm();
+  // The perturbation is a function of position (a hash of the coordinates), so it is the same on
+  // any number of ranks.
+  const auto perturbed = [a](const Vec3& x, Vec3 u) {
+    if (a == 0) return u;
+    for (int k = 0; k < 3; ++k) u[k] += a * (2 * hash_unit(x, k) - 1);
+    return u;
+  };
+  switch (c.initial_field.kind) {
+    case flow::InitialField::Kind::taylor_green: {
+      const Real v0 = c.initial_field.taylor_green_velocity, l = c.initial_field.taylor_green_length;
+      return [v0, l](const Vec3& x) {
+        const Real sx = std::sin(x[0] / l), cx = std::cos(x[0] / l), sy = std::sin(x[1] / l),
+                   cy = std::cos(x[1] / l), cz = std::cos(x[2] / l);
+        return Vec3(v0 * sx * cy * cz, -v0 * cx * sy * cz, 0.0);
+      };
+    }
+    case flow::InitialField::Kind::channel: {
+      require(u0.norm() > 0, Location{c.path, 0, "run.initial_velocity"},
+              "initial_field = \"channel\" takes its bulk velocity from a non-zero initial_velocity");
+      Real lo = std::numeric_limits<Real>::infinity(), hi = -lo;
+      for (const Vec3& x : d.global.points) lo = std::min(lo, x[1]), hi = std::max(hi, x[1]);
+      const Real centre = 0.5 * (lo + hi), half = 0.5 * (hi - lo);
+      return [=](const Vec3& x) {
+        const Real eta = (x[1] - centre) / half;  // laminar profile 1.5 U_b (1 - eta^2)
+        return perturbed(x, 1.5 * (1 - eta * eta) * u0);
+      };
+    }
+    case flow::InitialField::Kind::uniform:
+      break;
+  }
+  return [u0, perturbed](const Vec3& x) { return perturbed(x, u0); };
+}
+
+/// The Taylor-Green vortex's pressure rho V0^2/16 (cos 2x/L + cos 2y/L)(cos 2z/L + 2), so that the
+/// first step starts from the balanced field rather than from a pressure at rest.
+void set_taylor_green_pressure(const flow::FlowCase& c, const flow::FlowDomain& d, flow::FlowState& state) {
+  const Real v0 = c.initial_field.taylor_green_velocity, l = c.initial_field.taylor_green_length;
+  const Real q = c.flow.density * v0 * v0 / 16;
+  auto hp = Kokkos::create_mirror_view(state.pressure);
+  for (Index n = 0; n < d.geometry.num_nodes; ++n) {
+    const Vec3& x = d.folded ? d.folded->points[static_cast<std::size_t>(n)]
+                    : d.dm   ? d.dm->mesh.points[static_cast<std::size_t>(n)]
+                             : d.global.points[static_cast<std::size_t>(n)];
+    hp(n) = q * (std::cos(2 * x[0] / l) + std::cos(2 * x[1] / l)) * (std::cos(2 * x[2] / l) + 2);
+  }
+  Kokkos::deep_copy(state.pressure, hp);
+}
+
+/// The coordinate along `axis` of every node of the domain and of this rank's owned nodes.
+void node_coordinates(const flow::FlowDomain& d, int axis, std::vector<Real>& all, std::vector<Real>& owned) {
+  all.clear();
+  owned.clear();
+  if (d.folded) {
+    for (const Vec3& x : d.folded->points) all.push_back(x[axis]);
+    owned = all;
+    return;
+  }
+  for (const Vec3& x : d.global.points) all.push_back(x[axis]);
+  for (Index n = 0; n < d.geometry.num_owned; ++n)
+    owned.push_back(
+        d.global.points[static_cast<std::size_t>(d.local_to_global[static_cast<std::size_t>(n)])][axis]);
+}
+
+// ---------------------------------------------------------------------------------------------
 // Stopping and continuing. SIGINT / SIGTERM only set a flag; the loop ends after the step in
 // progress (every rank agrees through one reduction per step), and the run closes as at its end:
 // outputs and a checkpoint written, files under their final names.
@@ -299,27 +375,27 @@ int run_flow_case(flow::FlowCase c, const FlowRunOptions& options, const Communi
   WallTimer setup_timer;
   flow::FlowDomain d;
   flow::build_flow_domain(d, c.mesh, comm);
+  // [flow.driving]: the force acts through the solver's frame (flow/driving_force.hpp).
+  std::optional<flow::DrivingForce> driving;
+  if (c.driving.mode != flow::DrivingSpec::Mode::none) {
+    driving.emplace(c.driving, d.geometry, c.flow, comm);
+    c.flow.frame = driving->frame();
+  }
   flow::IncompressibleFlow solver(d.geometry, c.flow, d.layout ? &*d.layout : nullptr);
   // Wall distance and wall-model stencils, needed by an LES closure or a wall-modelled patch.
   bool needs_wall_data = c.flow.les.model != nullptr;
   for (const auto& [patch, bc] : c.flow.boundary)
     needs_wall_data = needs_wall_data || bc.wall_model == flow::BoundaryCondition::WallModel::spalding;
   if (needs_wall_data) {
-    if (d.dm)
+    if (d.folded)
+      solver.set_wall_geometry(d.global, *d.folded);
+    else if (d.dm)
       solver.set_wall_geometry(*d.dm);
     else
       solver.set_wall_geometry(d.global, d.dual);
   }
-  const Vec3 u0 = c.initial_velocity;
-  const Real a = c.initial_perturbation * u0.norm();
-  // The perturbation is a function of position (a hash of the coordinates), so it is the same on
-  // any number of ranks.
-  auto state = solver.make_state([u0, a](const Vec3& x) {
-    if (a == 0) return u0;
-    Vec3 u = u0;
-    for (int k = 0; k < 3; ++k) u[k] += a * (2 * hash_unit(x, k) - 1);
-    return u;
-  });
+  auto state = solver.make_state(initial_velocity_field(c, d));
+  if (c.initial_field.kind == flow::InitialField::Kind::taylor_green) set_taylor_green_pressure(c, d, state);
   if (!restart.empty())
     flow::read_flow_checkpoint(flow::checkpoint_file_name(restart, comm), state, d.geometry, d.fingerprint);
   const ProbeSet probes = locate_probes(c.probes, d);
@@ -343,7 +419,7 @@ int run_flow_case(flow::FlowCase c, const FlowRunOptions& options, const Communi
   // exists is kept: this segment's steps go to <name>.from<step>.cgns.
   if (root) fs::create_directories(c.output_dir);
   const bool restarted = !restart.empty();
-  std::optional<io::CsvWriter> history, probe_csv, forces_csv;
+  std::optional<io::CsvWriter> history, probe_csv, forces_csv, energy_csv;
   const auto open_csv = [&](std::optional<io::CsvWriter>& w, const std::string& path,
                             const std::vector<std::string>& columns, const std::vector<std::string>& notes) {
     std::vector<std::vector<double>> rows;
@@ -395,6 +471,62 @@ int run_flow_case(flow::FlowCase c, const FlowRunOptions& options, const Communi
       open_csv(forces_csv, out_path(c, c.forces.file), BodyForces::columns(), notes);
     }
   }
+  // [output.statistics]: volume averages every history_interval steps, plane-averaged profiles.
+  const flow::StatisticsSpec& stats = c.statistics;
+  std::optional<flow::FlowIntegrator> integrator;
+  std::optional<flow::PlaneStatistics> planes;
+  const fv::ScalarField no_sgs;
+  const auto nu_sgs = [&]() { return c.flow.les.model ? solver.subgrid_viscosity() : no_sgs; };
+  Vec3 driving_impulse = Vec3::Zero();  // sum of a dt over the averaging window
+  Real window = 0, window_start = -1;
+  if (!stats.energy.empty()) {
+    integrator.emplace(d.geometry);
+    if (root)
+      open_csv(
+          energy_csv, out_path(c, stats.energy),
+          {"step", "time", "kinetic_energy", "dissipation", "subgrid_dissipation", "enstrophy", "mean_u",
+           "mean_v", "mean_w", "body_acceleration_x", "body_acceleration_y", "body_acceleration_z"},
+          {fmt::format("vehaero-flow {} on {} rank(s)", c.path, comm.size()),
+           "volume averages <f> = sum V f / sum V: kinetic_energy = <|u|^2>/2 [m^2/s^2]; dissipation = "
+           "2 nu <S:S>, subgrid_dissipation = 2 <nu_SGS S:S> [m^2/s^3]; enstrophy = <|omega|^2>/2 [1/s^2]; "
+           "mean velocity [m/s]; body_acceleration: the driving force per unit mass of the step [m/s^2]"});
+  }
+  if (!stats.profiles.empty()) {
+    std::vector<Real> all, owned;
+    node_coordinates(d, stats.axis, all, owned);
+    planes.emplace(all, owned, stats.axis);
+  }
+  const auto write_energy = [&]() {
+    const Vec3 a = driving ? driving->acceleration() : Vec3::Zero();
+    const flow::FlowIntegrals fi =
+        integrator->evaluate(state.velocity, nu_sgs(), c.flow.kinematic_viscosity, comm);
+    if (energy_csv)
+      energy_csv->write_row({static_cast<double>(state.step), state.time, fi.kinetic_energy, fi.dissipation,
+                             fi.subgrid_dissipation, fi.enstrophy, fi.mean_velocity[0], fi.mean_velocity[1],
+                             fi.mean_velocity[2], a[0], a[1], a[2]});
+  };
+  const auto write_profiles = [&]() {
+    const auto rows = planes->rows(comm);  // collective
+    if (!root) return;
+    const char* axis_name[3] = {"x", "y", "z"};
+    const Vec3 a = window > 0 ? Vec3(driving_impulse / window) : Vec3::Zero();
+    io::CsvWriter w(
+        out_path(c, stats.profiles), flow::PlaneStatistics::column_names(),
+        {fmt::format("vehaero-flow {}: profiles along {} at t = {:.9g} (step {})", c.path,
+                     axis_name[stats.axis], state.time, state.step),
+         fmt::format(
+             "averaged over {} samples (every {} steps) from t = {:.9g} and over the nodes of each plane "
+             "(dual-volume weights): means u, v, w [m/s], covariances uu ... vw = <u_i u_j> - <u_i><u_j> "
+             "[m^2/s^2], nu_sgs [m^2/s]; nodes per plane",
+             planes->samples(), stats.interval, window_start),
+         fmt::format(
+             "mean driving acceleration over the window: ({:.9g}, {:.9g}, {:.9g}) m/s^2 over {:.9g} s", a[0],
+             a[1], a[2], window)},
+        io::CsvWriter::round_trip);
+    for (const auto& r : rows) w.write_row(r);
+    w.close();
+  };
+
   auto write_fields = [&]() {
     const GlobalFields g = gather_fields(d, state);
     std::vector<Real> nu_sgs;  // gathered on every rank (collective), written by rank 0
@@ -413,7 +545,8 @@ int run_flow_case(flow::FlowCase c, const FlowRunOptions& options, const Communi
     }
     return g;
   };
-  if (!c.fields.empty()) write_fields();  // every rank joins the gather
+  if (!c.fields.empty()) write_fields();         // every rank joins the gather
+  if (integrator && !restarted) write_energy();  // the initial field
 
   auto snapshot = fv::make_vector("flow_app::snapshot", d.geometry.num_nodes);
   Kokkos::deep_copy(snapshot, state.velocity);
@@ -431,7 +564,13 @@ int run_flow_case(flow::FlowCase c, const FlowRunOptions& options, const Communi
   int stop_signal = 0;
   while (state.step < last_step && !(c.end_time > 0 && state.time >= c.end_time * (1 - 1e-12))) {
     WallTimer step_timer;
-    r = solver.advance(state);
+    if (driving) {  // the force of the step needs its length: chosen here, given to advance()
+      const Real dt = solver.next_dt(state);
+      driving->before_step(state, dt);
+      r = solver.advance(state, dt);
+    } else {
+      r = solver.advance(state);
+    }
     const double wall = step_timer.seconds();
     r.times.accumulate(phase_sum);
     ++interval_steps;
@@ -462,15 +601,25 @@ int run_flow_case(flow::FlowCase c, const FlowRunOptions& options, const Communi
         probe_csv->write_row(row);
       }
     }
+    if (integrator && (state.step % c.history_interval == 0 || last)) write_energy();
+    if (planes && state.time >= stats.start_time * (1 - 1e-12)) {
+      if (window_start < 0) window_start = state.time;
+      if (driving) driving_impulse += r.dt * driving->acceleration();
+      window += r.dt;
+      if ((state.step - first_step) % stats.interval == 0)
+        planes->sample(d.geometry, state.velocity, nu_sgs());
+    }
     if (forces && (state.step % c.history_interval == 0 || last)) {
       const auto loads = forces->evaluate(state, solver, comm);  // collective
       if (forces_csv) forces_csv->write_row(forces->row(state, loads));
     }
     if (!c.fields.empty() && ((c.fields_interval > 0 && state.step % c.fields_interval == 0) || last))
       write_fields();
-    if (!c.checkpoint.empty() && c.checkpoint_interval > 0 && state.step % c.checkpoint_interval == 0)
+    if (!c.checkpoint.empty() && c.checkpoint_interval > 0 && state.step % c.checkpoint_interval == 0) {
       flow::write_flow_checkpoint(out_path(c, flow::checkpoint_file_name(c.checkpoint, comm)), state,
                                   d.geometry, d.fingerprint);
+      if (planes) write_profiles();
+    }
 
     if (state.step % c.progress_interval == 0 || last) {
       const double per_step = interval_timer.seconds() / static_cast<double>(interval_steps);
@@ -507,7 +656,9 @@ int run_flow_case(flow::FlowCase c, const FlowRunOptions& options, const Communi
   if (!c.checkpoint.empty())
     flow::write_flow_checkpoint(out_path(c, flow::checkpoint_file_name(c.checkpoint, comm)), state,
                                 d.geometry, d.fingerprint);
+  if (planes) write_profiles();
   if (history) history->close();
+  if (energy_csv) energy_csv->close();
   if (probe_csv) probe_csv->close();
   if (forces_csv) forces_csv->close();
   if (fields) fields->finalize();

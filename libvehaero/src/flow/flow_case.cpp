@@ -146,14 +146,61 @@ FlowCase read_flow_case(const std::string& path) {
     c.mesh.file_mesh = io::read_cgns_mesh(c.mesh.file);
     c.mesh.patch_names = c.mesh.file_mesh->patch_names;
   }
-  c.flow = read_flow_settings(root.table("flow"), c.mesh.patch_names);
+  const CaseTable flow_table = root.table("flow");
+  c.mesh.periodic = read_periodic_pairs(flow_table, c.mesh.patch_names);
+  // The folded mesh has the non-periodic patches only: they are the ones that take conditions.
+  std::vector<std::string> solver_patches;
+  for (const auto& name : c.mesh.patch_names) {
+    bool periodic = false;
+    for (const auto& pair : c.mesh.periodic)
+      periodic = periodic || name == pair.patch_a || name == pair.patch_b;
+    if (!periodic) solver_patches.push_back(name);
+  }
+  c.flow = read_flow_settings(flow_table, solver_patches);
+  if (const auto drive = flow_table.optional_table("driving")) {
+    const bool gradient = drive->has("mean_pressure_gradient"), bulk = drive->has("bulk_velocity");
+    if (gradient == bulk)
+      drive->fail(gradient ? "bulk_velocity" : "",
+                  "give exactly one of 'mean_pressure_gradient' and 'bulk_velocity'");
+    if (c.mesh.periodic.empty())
+      drive->fail(gradient ? "mean_pressure_gradient" : "bulk_velocity",
+                  "a driving force needs a periodic mesh ([[flow.periodic]])");
+    if (gradient) {
+      c.driving.mode = DrivingSpec::Mode::acceleration;
+      c.driving.acceleration = -drive->get_vec3("mean_pressure_gradient") / c.flow.density;
+    } else {
+      c.driving.mode = DrivingSpec::Mode::bulk_velocity;
+      c.driving.bulk_velocity = drive->get_real("bulk_velocity");
+      const Vec3 e = drive->get_vec3("direction", Vec3::UnitX());
+      if (!(e.norm() > 0)) drive->fail("direction", "the direction must not be zero");
+      c.driving.direction = e.normalized();
+    }
+  }
   read_les_settings(root, c.flow);  // [les], [wall_model]: none = laminar
-  if (const auto frame = root.optional_table("frame")) c.flow.frame = motion::read_frame(*frame);
+  if (const auto frame = root.optional_table("frame")) {
+    if (c.driving.mode != DrivingSpec::Mode::none)
+      frame->fail("motion",
+                  "[frame] and [flow.driving] exclude each other (the driving force is applied "
+                  "through the frame)");
+    c.flow.frame = motion::read_frame(*frame);
+  }
 
   const CaseTable run = root.table("run");
   c.steps = read_count(run, "steps", 0, 1);
   c.end_time = run.get_real("end_time", 0.0, Range::positive());
   if (c.steps == 0 && c.end_time == 0) run.fail("steps", "give 'steps' or 'end_time' (or both) in [run]");
+  const std::string initial =
+      run.get_choice("initial_field", {"uniform", "taylor_green", "channel"}, "uniform");
+  if (initial == "taylor_green") {
+    c.initial_field.kind = InitialField::Kind::taylor_green;
+    if (const auto tg = run.optional_table("taylor_green")) {
+      c.initial_field.taylor_green_velocity = tg->get_real("velocity", 1.0);
+      c.initial_field.taylor_green_length = tg->get_real("length", 1.0, Range::positive());
+    }
+  } else if (run.has("taylor_green")) {
+    run.fail("taylor_green", "[run.taylor_green] is for initial_field = \"taylor_green\"");
+  }
+  if (initial == "channel") c.initial_field.kind = InitialField::Kind::channel;
   c.initial_velocity = run.get_vec3("initial_velocity", c.initial_velocity);
   c.initial_perturbation = run.get_real("initial_perturbation", 0.0, Range::closed(0, 1));
   c.steady_tolerance = run.get_real("steady_tolerance", 0.0, Range::non_negative());
@@ -184,7 +231,21 @@ FlowCase read_flow_case(const std::string& path) {
       c.centrelines.y = cl->get_real("y", c.centrelines.y);
       c.centrelines.z = cl->get_real("z", c.centrelines.z);
     }
-    if (const auto f = out->optional_table("forces")) read_forces(*f, c);
+    if (const auto f = out->optional_table("forces")) {
+      if (!c.mesh.periodic.empty())
+        f->fail("file", "[output.forces] is not available on a periodic mesh ([[flow.periodic]])");
+      read_forces(*f, c);
+    }
+    if (const auto st = out->optional_table("statistics")) {
+      StatisticsSpec& o = c.statistics;
+      o.energy = st->get_string("energy", "");
+      o.profiles = st->get_string("profiles", "");
+      const std::string axis = st->get_choice("axis", {"x", "y", "z"}, "y");
+      o.axis = axis == "x" ? 0 : (axis == "y" ? 1 : 2);
+      o.start_time = st->get_real("start_time", 0.0, Range::non_negative());
+      o.interval = read_count(*st, "interval", 1, 1);
+      if (o.energy.empty() && o.profiles.empty()) st->fail("energy", "give 'energy' or 'profiles' (or both)");
+    }
     if (const auto ck = out->optional_table("checkpoint")) {
       c.checkpoint = ck->get_string("file");
       c.checkpoint_interval = read_count(*ck, "interval", 0, 0);
@@ -208,6 +269,16 @@ void build_flow_domain(FlowDomain& d, FlowMeshSpec& spec, const Communicator& co
   require(d.global.patch_names == spec.patch_names, "the mesh's patches differ from those expected");
   d.dual = mesh::build_dual_geometry(d.global);
   const auto& dual = d.dual;
+  if (!spec.periodic.empty()) {
+    require(comm.size() == 1, "a periodic mesh ([[flow.periodic]]) runs on one rank, not {}", comm.size());
+    d.folded.emplace(mesh::fold_periodic(d.global, dual, spec.periodic));
+    d.geometry = fv::make_geometry(*d.folded);
+    d.local_to_global.resize(static_cast<std::size_t>(d.folded->num_nodes()));
+    for (std::size_t n = 0; n < d.local_to_global.size(); ++n)
+      d.local_to_global[n] = static_cast<GlobalIndex>(n);
+    d.fingerprint = node_fingerprint(d.folded->points);
+    return;
+  }
   if (comm.size() == 1) {
     d.geometry = fv::make_geometry(d.global.points, dual);
     d.local_to_global.resize(static_cast<std::size_t>(d.global.num_nodes()));

@@ -26,6 +26,14 @@
 //   [run]
 //   steps = 1000                   # largest number of steps (required unless end_time is given)
 //   end_time = 10.0                # stop once t >= end_time (optional)
+//   initial_field = "uniform"      # or "taylor_green": u = V0 sin(x/L) cos(y/L) cos(z/L),
+//                                  #   v = -V0 cos(x/L) sin(y/L) cos(z/L), w = 0 and its pressure
+//                                  #   rho V0^2/16 (cos(2x/L) + cos(2y/L)) (cos(2z/L) + 2), or
+//                                  #   "channel": the laminar profile of a channel whose walls
+//                                  #   are at the mesh's extremes along y, with bulk velocity
+//                                  #   |initial_velocity| along initial_velocity, plus
+//                                  #   initial_perturbation (below) times that speed
+//   taylor_green = { velocity = 1.0, length = 1.0 }   # V0 [m/s], L [m] of "taylor_green"
 //   initial_velocity = [0, 0, 0]   # uniform initial field
 //   initial_perturbation = 0.0     # plus a random field of this amplitude times |initial_velocity|
 //                                  #   (each component uniform in [-a, a], fixed seed; it breaks the
@@ -63,6 +71,14 @@
 //   period = 5.0                   #   the fictitious force -a(t), walls are at rest in the frame
 //   direction = [-1, 0, 0]
 //
+//   [output.statistics]            # optional (flow/statistics.hpp)
+//   energy = "energy.csv"          # volume averages every history_interval steps: kinetic energy
+//                                  #   <|u|^2>/2, dissipation 2 nu <S:S>, subgrid 2 <nu_SGS S:S>,
+//                                  #   enstrophy, mean velocity, the driving acceleration
+//   profiles = "profiles.csv"      # time- and plane-averaged profiles along `axis`: mean velocity,
+//   axis = "y"                     #   covariances u_i u_j, nu_SGS; written at the end (and at every
+//   start_time = 0.0               #   checkpoint), sampled every `interval` steps from start_time
+//   interval = 10                  #   (a restart starts the averaging again)
 //   [output.checkpoint]            # FlowState + step/time per rank, binary, atomic
 //   file = "checkpoint"            # written as <file>.<rank>of<ranks>
 //   interval = 0                   # every N steps (0 = only at the end)
@@ -77,6 +93,7 @@
 
 #include "vehaero/core/parallel.hpp"
 #include "vehaero/core/types.hpp"
+#include "vehaero/flow/driving_force.hpp"
 #include "vehaero/flow/incompressible_flow.hpp"
 #include "vehaero/fv/geometry.hpp"
 #include "vehaero/mesh/box.hpp"
@@ -84,6 +101,7 @@
 #include "vehaero/mesh/distributed_mesh.hpp"
 #include "vehaero/mesh/dual_geometry.hpp"
 #include "vehaero/mesh/halo_exchange.hpp"
+#include "vehaero/mesh/periodic.hpp"
 #include "vehaero/mesh/square_cylinder.hpp"
 #include "vehaero/mesh/truck_in_duct.hpp"
 
@@ -100,6 +118,8 @@ struct FlowMeshSpec {
   std::string file;
   bool renumber = true;                  ///< reverse Cuthill-McKee (numbering = "rcm")
   std::vector<std::string> patch_names;  ///< known before the mesh is built (for [flow])
+  /// [[flow.periodic]]: pairs of patch_names folded into one (empty: none).
+  std::vector<mesh::PeriodicPair> periodic;
   /// A mesh file as read while checking the case (for its patch names), kept so that the run does
   /// not read the file a second time; build_flow_domain() takes it (moved out, not copied).
   std::optional<mesh::Mesh> file_mesh;
@@ -125,12 +145,31 @@ struct ForceSpec {
   Real speed = 1, area = 1, length = 1;
 };
 
+/// [output.statistics]
+struct StatisticsSpec {
+  std::string energy;    ///< empty: none
+  std::string profiles;  ///< empty: none
+  int axis = 1;
+  Real start_time = 0;
+  long interval = 1;
+};
+
+/// [run] initial_field
+struct InitialField {
+  enum class Kind { uniform, taylor_green, channel };
+  Kind kind = Kind::uniform;
+  Real taylor_green_velocity = 1;  ///< V0
+  Real taylor_green_length = 1;    ///< L
+};
+
 struct FlowCase {
   std::string path;
   FlowMeshSpec mesh;
   FlowSettings flow;
-  long steps = 0;  ///< 0: unlimited (end_time given)
+  DrivingSpec driving;  ///< [flow.driving] (flow/driving_force.hpp): none by default
+  long steps = 0;       ///< 0: unlimited (end_time given)
   Real end_time = 0;
+  InitialField initial_field;
   Vec3 initial_velocity = Vec3::Zero();
   Real initial_perturbation = 0;
   Real steady_tolerance = 0;
@@ -145,6 +184,7 @@ struct FlowCase {
   std::vector<ProbeSpec> probes;
   CentrelineSpec centrelines;
   ForceSpec forces;
+  StatisticsSpec statistics;
   std::string checkpoint;
   long checkpoint_interval = 0;
 };
@@ -161,7 +201,10 @@ struct FlowDomain {
   std::optional<mesh::HaloExchange> exchange;  ///< several ranks only
   std::optional<ParallelLayout> layout;        ///< several ranks only
   fv::Geometry geometry;
-  mesh::DualGeometry dual;                   ///< of the global mesh (one rank: the LES wall data)
+  mesh::DualGeometry dual;  ///< of the global mesh (one rank: the LES wall data)
+  /// Periodic pairs: the folded dual (geometry is made of it; one rank); the nodes of the solver
+  /// are the folded nodes, and node fields are expanded to the global mesh for output.
+  std::optional<mesh::FoldedDualGeometry> folded;
   std::vector<GlobalIndex> local_to_global;  ///< per local node (identity on one rank)
   std::uint64_t fingerprint = 0;             ///< of the local node coordinates (checkpoints)
 };
