@@ -58,13 +58,20 @@ struct Result {
   std::string out, err;
 };
 
+// Runs the app; with `interrupt_when`, it runs in the background and gets SIGINT as soon as its
+// output matches that pattern (a progress line: the signal handlers are installed before the first
+// step, so the signal never meets the default action, however slow the start-up), or it finishes.
 Result run_app(const fs::path& dir, const std::string& case_toml, const std::string& options,
-               const std::string& prefix = "") {
+               const std::string& interrupt_when = "") {
   const fs::path case_path = dir / "sweep_case.toml";
   if (!fs::exists(case_path)) std::ofstream(case_path) << case_toml;
-  const std::string cmd = prefix + std::string(VEHAERO_YAW_SWEEP_APP) + " " + case_path.string() +
-                          " --size 0.3 --output-dir " + (dir / "out").string() + " " + options + " > " +
-                          (dir / "stdout.txt").string() + " 2> " + (dir / "stderr.txt").string();
+  const std::string out = (dir / "stdout.txt").string();
+  std::string cmd = std::string(VEHAERO_YAW_SWEEP_APP) + " " + case_path.string() +
+                    " --size 0.3 --output-dir " + (dir / "out").string() + " " + options + " > " + out +
+                    " 2> " + (dir / "stderr.txt").string();
+  if (!interrupt_when.empty())
+    cmd = "( " + cmd + " & pid=$!; while kill -0 $pid 2>/dev/null && ! grep -q '" + interrupt_when + "' " +
+          out + "; do sleep 0.05; done; kill -INT $pid 2>/dev/null; wait $pid )";
   const int status = std::system(cmd.c_str());
   Result r;
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -122,8 +129,8 @@ TEST_CASE("vehaero-yaw-sweep: an angle stopped by SIGINT and continued equals th
   INFO(a.out << a.err);
   REQUIRE(a.code == 0);
   const auto parts = test::scratch_dir("yaw_sweep_parts");
-  // Stopped after about a second (or finished before, then the continuation has nothing to do).
-  const Result b = run_app(parts, text, "--angles 20", "timeout --preserve-status -s INT 1.2 ");
+  // Stopped at its first progress line (or finished before, then the continuation has nothing to do).
+  const Result b = run_app(parts, text, "--angles 20", "yaw 20  step");
   INFO(b.out << b.err);
   REQUIRE((b.code == 0 || b.code == 130));
   if (b.code == 0) WARN("the run finished before the signal: the continuation was not exercised");
