@@ -8,6 +8,7 @@
 
 #include <fmt/format.h>
 
+#include "vehaero/core/atomic_file.hpp"
 #include "vehaero/core/case_file.hpp"
 #include "vehaero/core/error.hpp"
 #include "vehaero/core/timer.hpp"
@@ -15,6 +16,7 @@
 #include "vehaero/coupler/crosswind_record.hpp"
 #include "vehaero/coupler/truck_vehicle_model.hpp"
 #include "vehaero/flow/case_settings.hpp"
+#include "vehaero/flow/incompressible_flow.hpp"
 #include "vehaero/io/cgns.hpp"
 #include "vehaero/io/csv_writer.hpp"
 #include "vehaero/io/gather.hpp"
@@ -136,7 +138,7 @@ CrosswindCase read_crosswind_case(const std::string& path) {
 int run_crosswind(const CrosswindCase& c, const CrosswindRunOptions& options, const Communicator& comm) {
   const bool root = comm.rank() == 0;
   const WallTimer wall;
-  fs::create_directories(options.output_dir);
+  prepare_output_directory(options.output_dir.string());
 
   // The mesh in the truck's frame (origin at the CG), renumbered for cache locality.
   mesh::TruckInDuct domain = mesh::make_truck_in_duct(c.mesh);
@@ -221,7 +223,13 @@ int run_crosswind(const CrosswindCase& c, const CrosswindRunOptions& options, co
       const double limit = std::min(c.max_time_step, model.max_time_step());
       const double dt = -t / std::ceil(-t / limit - 1e-9);
       step_timer.restart();
-      model.advance(straight_motion(truck, c.initial_X, t + dt), dt);
+      try {
+        model.advance(straight_motion(truck, c.initial_X, t + dt), dt);
+      } catch (const flow::DivergenceError& e) {
+        throw flow::DivergenceError(e.where(), "precursor: " + e.message() +
+                                                   "; no checkpoint was written (the precursor's is written "
+                                                   "at its end)");
+      }
       t = model.state().time;
       if (t >= next - 1e-12) {
         progress("precursor", t, 0.0, step_timer.seconds(), wall.seconds());
@@ -314,8 +322,18 @@ int run_crosswind(const CrosswindCase& c, const CrosswindRunOptions& options, co
   });
   run.initialize();
   bool stopped = false;
+  const std::string good_checkpoint =
+      rank_file(continuing ? fs::path(options.restart) : precursor_ckpt, comm);
   while (run.ongoing()) {
-    run.step();
+    try {
+      run.step();
+    } catch (const flow::DivergenceError& e) {
+      // The coupled checkpoint is written at the end only: the last good one is where this run began.
+      throw flow::DivergenceError(
+          e.where(), fmt::format("coupled run: {}; the last good checkpoint is {}, written before it "
+                                 "(no coupled checkpoint of this run is written)",
+                                 e.message(), good_checkpoint));
+    }
     if (stop_requested()) {
       stopped = true;
       break;

@@ -17,6 +17,7 @@
 #include <fmt/format.h>
 
 #include "vehaero/aero/flow_loads.hpp"
+#include "vehaero/core/atomic_file.hpp"
 #include "vehaero/core/error.hpp"
 #include "vehaero/core/timer.hpp"
 #include "vehaero/flow/flow_checkpoint.hpp"
@@ -341,7 +342,7 @@ int run_flow_case(flow::FlowCase c, const FlowRunOptions& options, const Communi
   // Outputs (rank 0 writes; every rank joins the gathers). After a restart the CSV histories go on
   // from the rows the earlier segment wrote up to the checkpoint's step, and a fields file that
   // exists is kept: this segment's steps go to <name>.from<step>.cgns.
-  if (root) fs::create_directories(c.output_dir);
+  if (root) prepare_output_directory(c.output_dir);
   const bool restarted = !restart.empty();
   std::optional<io::CsvWriter> history, probe_csv, forces_csv;
   const auto open_csv = [&](std::optional<io::CsvWriter>& w, const std::string& path,
@@ -429,9 +430,22 @@ int run_flow_case(flow::FlowCase c, const FlowRunOptions& options, const Communi
   std::signal(SIGINT, request_flow_stop);
   std::signal(SIGTERM, request_flow_stop);
   int stop_signal = 0;
+  // The last checkpoint written (or read), for the message of a diverged run.
+  std::string good_checkpoint = restart;
+  long good_checkpoint_step = state.step;
   while (state.step < last_step && !(c.end_time > 0 && state.time >= c.end_time * (1 - 1e-12))) {
     WallTimer step_timer;
-    r = solver.advance(state);
+    try {
+      r = solver.advance(state);
+    } catch (const flow::DivergenceError& e) {
+      // Nothing of the failed step is written: the last checkpoint holds the last good state.
+      throw flow::DivergenceError(
+          e.where(), e.message() + (good_checkpoint.empty()
+                                        ? std::string("; no checkpoint was written before it")
+                                        : fmt::format("; the last good checkpoint is {} (step {}), written "
+                                                      "before it",
+                                                      good_checkpoint, good_checkpoint_step)));
+    }
     const double wall = step_timer.seconds();
     r.times.accumulate(phase_sum);
     ++interval_steps;
@@ -468,9 +482,12 @@ int run_flow_case(flow::FlowCase c, const FlowRunOptions& options, const Communi
     }
     if (!c.fields.empty() && ((c.fields_interval > 0 && state.step % c.fields_interval == 0) || last))
       write_fields();
-    if (!c.checkpoint.empty() && c.checkpoint_interval > 0 && state.step % c.checkpoint_interval == 0)
+    if (!c.checkpoint.empty() && c.checkpoint_interval > 0 && state.step % c.checkpoint_interval == 0) {
       flow::write_flow_checkpoint(out_path(c, flow::checkpoint_file_name(c.checkpoint, comm)), state,
                                   d.geometry, d.fingerprint);
+      good_checkpoint = out_path(c, c.checkpoint);
+      good_checkpoint_step = state.step;
+    }
 
     if (state.step % c.progress_interval == 0 || last) {
       const double per_step = interval_timer.seconds() / static_cast<double>(interval_steps);

@@ -113,6 +113,12 @@ struct IncompressibleFlow::Impl {
   void predict_mass_flux(FlowState& st, Real dt);
   void correct_velocity(FlowState& st, Real dt);
   void report_balance(const FlowState& st, StepReport& rep);
+
+  // Divergence guard (FlowSettings::max_speed_ratio): the largest squared imposed speed so far, the
+  // squared largest speed of the first state advanced (< 0 before the first step), and the check
+  // after each step.
+  Real imposed_speed2 = 0, initial_speed2 = -1;
+  void check_divergence(const FlowState& st);
 };
 
 void IncompressibleFlow::Impl::build_boundary_conditions() {
@@ -770,6 +776,112 @@ void IncompressibleFlow::Impl::report_balance(const FlowState& st, StepReport& r
   rep.inflow = comm.sum(inflow);
 }
 
+namespace {
+
+// Per node: |u|^2, or +inf where a velocity component or the pressure is not finite (NaN compares
+// false), so that one Max reduction finds both kinds of divergence.
+struct SpeedScore {
+  fv::VectorField u;
+  fv::ScalarField p;
+  KOKKOS_INLINE_FUNCTION Real operator()(Index n) const {
+    constexpr Real largest = std::numeric_limits<Real>::max();
+    const Real s2 = u(n, 0) * u(n, 0) + u(n, 1) * u(n, 1) + u(n, 2) * u(n, 2);
+    const Real pa = p(n) < 0 ? -p(n) : p(n);
+    return (s2 <= largest && pa <= largest) ? s2 : std::numeric_limits<Real>::infinity();
+  }
+};
+
+Real max_score(const fv::VectorField& u, const fv::ScalarField& p, Index num_owned) {
+  const SpeedScore score{u, p};
+  Real worst = 0;
+  Kokkos::parallel_reduce(
+      "flow::divergence_guard", Kokkos::RangePolicy<fv::ExecSpace>(0, num_owned),
+      KOKKOS_LAMBDA(Index n, Real & acc) {
+        const Real s = score(n);
+        if (s > acc) acc = s;
+      },
+      Kokkos::Max<Real>(worst));
+  return worst;
+}
+
+}  // namespace
+
+void IncompressibleFlow::Impl::check_divergence(const FlowState& st) {
+  const fv::Geometry& geo = *g;
+  const SpeedScore score{st.velocity, st.pressure};
+  const auto fixed = prescribed.mask();
+  // The velocity scale: the largest imposed speed of this step (finite values only).
+  Real imposed = 0;
+  Kokkos::parallel_reduce(
+      "flow::imposed_speed", Kokkos::RangePolicy<fv::ExecSpace>(0, geo.num_owned),
+      KOKKOS_LAMBDA(Index n, Real & acc) {
+        const Real s = fixed(n) ? score(n) : 0.0;
+        if (s > acc && s <= std::numeric_limits<Real>::max()) acc = s;
+      },
+      Kokkos::Max<Real>(imposed));
+  imposed_speed2 = std::max(imposed_speed2, comm.max(imposed));
+  // The imposed speeds when there are any: they do not depend on where a run (re)started.
+  const Real velocity_scale2 = imposed_speed2 > 0 ? imposed_speed2 : initial_speed2;
+  const Real local_worst = max_score(st.velocity, st.pressure, geo.num_owned);
+  const Real worst = comm.max(local_worst);
+  const Real ratio = s.max_speed_ratio;
+  const Real limit2 =
+      ratio > 0 && velocity_scale2 > 0 ? ratio * ratio * velocity_scale2 : std::numeric_limits<Real>::max();
+  if (worst <= limit2) return;
+
+  // Rare path: the lowest rank holding the worst node describes it to all (host copies).
+  const int reporter = static_cast<int>(comm.min(local_worst == worst ? comm.rank() : comm.size()));
+  // kind (1 velocity component, 2 pressure, 3 speed above the limit, 4 |u|^2 overflows), component,
+  // value, x, y, z, u_x, u_y, u_z
+  std::vector<double> info(9, 0.0);
+  if (comm.rank() == reporter) {
+    auto u = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), st.velocity);
+    auto p = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), st.pressure);
+    auto x = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), geo.coords);
+    for (Index n = 0; n < geo.num_owned; ++n) {
+      const Real s2 = u(n, 0) * u(n, 0) + u(n, 1) * u(n, 1) + u(n, 2) * u(n, 2);
+      if (std::isfinite(s2) && std::isfinite(p(n)) && !(s2 > limit2)) continue;
+      int c = 0;
+      while (c < 3 && std::isfinite(u(n, c))) ++c;
+      if (c < 3) {
+        info[0] = 1;
+        info[1] = c;
+        info[2] = u(n, c);
+      } else if (!std::isfinite(p(n))) {
+        info[0] = 2;
+        info[2] = p(n);
+      } else {
+        info[0] = std::isfinite(s2) ? 3 : 4;
+        info[2] = std::sqrt(s2);
+      }
+      for (int k = 0; k < 3; ++k) {
+        info[static_cast<std::size_t>(3 + k)] = x(n, k);
+        info[static_cast<std::size_t>(6 + k)] = u(n, k);
+      }
+      break;
+    }
+  }
+  comm.sum_in_place(info);  // zeros elsewhere: every rank gets the reporter's values
+  const int kind = static_cast<int>(info[0]);
+  const std::string where =
+      fmt::format("at the node at ({:.6g}, {:.6g}, {:.6g}) m", info[3], info[4], info[5]);
+  std::string what;
+  if (kind == 1)
+    what = fmt::format("field velocity: u_{} = {} {}", "xyz"[static_cast<int>(info[1])], info[2], where);
+  else if (kind == 2)
+    what = fmt::format("field pressure: p = {} {}", info[2], where);
+  else if (kind == 4)
+    what = fmt::format("field velocity: |u| overflows (u = ({:.3g}, {:.3g}, {:.3g}) m/s) {}", info[6],
+                       info[7], info[8], where);
+  else
+    what = fmt::format(
+        "field velocity: |u| = {:.4g} m/s {}, more than {:g} times the flow's velocity scale "
+        "{:.4g} m/s (the largest imposed speed)",
+        info[2], where, ratio, std::sqrt(velocity_scale2));
+  throw DivergenceError(
+      fmt::format("the flow diverged at step {} (t = {:.9g} s): {}", st.step, st.time, what));
+}
+
 StepReport IncompressibleFlow::advance(FlowState& st, Real given_dt) {
   auto& m = *impl_;
   StepReport rep;
@@ -779,6 +891,11 @@ StepReport IncompressibleFlow::advance(FlowState& st, Real given_dt) {
   m.timed_halo.seconds = &times.halo;
   if (st.pressure_correction.extent(0) != static_cast<std::size_t>(m.g->num_nodes))  // a state made by hand
     st.pressure_correction = fv::make_scalar("pressure_correction", m.g->num_nodes);
+  if (m.initial_speed2 < 0) {
+    // The velocity scale of a flow without imposed speeds (a decaying vortex): its first state's.
+    const Real initial = m.comm.max(max_score(st.velocity, st.pressure, m.g->num_owned));
+    m.initial_speed2 = std::isfinite(initial) ? initial : 0;
+  }
   if (m.moving) {
     const auto phase = m.clock.enter(times.mesh_motion);
     m.restore_mesh(st);
@@ -828,6 +945,10 @@ StepReport IncompressibleFlow::advance(FlowState& st, Real given_dt) {
   ++st.step;
   rep.step = st.step;
   rep.time = st.time;
+  {
+    const auto phase = m.clock.enter(times.correction);
+    m.check_divergence(st);
+  }
   m.clock.stop();
   times.total = total_timer.seconds();
   return rep;

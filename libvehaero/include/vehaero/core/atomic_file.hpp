@@ -28,6 +28,11 @@ class AtomicFile {
   bool committed_ = false;
 };
 
+/// Creates `directory` (and its parents) if needed and checks that a file can be created in it;
+/// throws vehaero::Error naming the directory and the system's reason (not a directory, read-only
+/// file system, no permission, disk full) otherwise. Call it before a run's first output.
+void prepare_output_directory(const std::string& directory);
+
 /// Renames `from` to `to` atomically (same file system); throws vehaero::Error on failure.
 void rename_file(const std::string& from, const std::string& to);
 

@@ -30,6 +30,7 @@
 #include <string>
 #include <vector>
 
+#include "vehaero/core/error.hpp"
 #include "vehaero/core/timer.hpp"
 #include "vehaero/core/types.hpp"
 #include "vehaero/flow/pressure_poisson.hpp"
@@ -168,6 +169,22 @@ struct FlowSettings {
   /// velocity inlets and earth-fixed walls are shifted by -V(t), and walls at rest in the frame
   /// keep their velocity (plus the mesh velocity on a moving mesh).
   std::shared_ptr<const motion::FrameMotion> frame;
+  /// Divergence guard: advance() throws DivergenceError after a step that leaves a velocity or
+  /// pressure NaN or infinite, or a speed above max_speed_ratio times the flow's velocity scale,
+  /// which is the largest speed imposed on a boundary node (inlets, moving walls, the frame's
+  /// shift) in any step so far, or, where none is imposed (a periodic box), the largest speed of the
+  /// first state advanced. A stable incompressible flow stays
+  /// within a few times that scale (a truck's wake, a cavity's vortex); 100 leaves room for any of
+  /// them and still stops a blow-up some steps before it reaches NaN. 0: only NaN / Inf stop it.
+  Real max_speed_ratio = 100;
+};
+
+/// Thrown by IncompressibleFlow::advance() when a step leaves a diverged solution (see
+/// FlowSettings::max_speed_ratio). The message names the step, the time, the field and the
+/// coordinates of the node, and is the same on every rank (each throws it).
+class DivergenceError : public Error {
+ public:
+  using Error::Error;
 };
 
 /// Everything that evolves in time (what a checkpoint has to save).
@@ -259,7 +276,9 @@ class IncompressibleFlow {
   FlowState make_state(const std::function<Vec3(const Vec3&)>& u0, Real t0 = 0) const;
 
   /// Advances `state` by one time step: of length `dt` when given (> 0; a coupled run's common
-  /// step, see max_time_step in coupler/models.hpp), else the one next_dt() chooses.
+  /// step, see max_time_step in coupler/models.hpp), else the one next_dt() chooses. Throws
+  /// DivergenceError (collectively) when the step leaves a diverged solution; `state` is then
+  /// that of the failed step, so an output of it (a checkpoint) must not follow.
   StepReport advance(FlowState& state, Real dt = 0);
 
   /// The time step the next advance() would take.
