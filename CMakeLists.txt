@@ -17,6 +17,9 @@ option(VEHAERO_BUILD_APPS "Build the command-line apps" ON)
 option(VEHAERO_BUILD_BENCHMARKS "Build the benchmarks" ON)
 option(VEHAERO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(VEHAERO_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+# libFuzzer harnesses of the file readers (fuzz/, scripts/run-fuzz.sh): needs clang, instruments
+# everything with AddressSanitizer, UBSan and libFuzzer's coverage.
+option(VEHAERO_FUZZ "Build the libFuzzer harnesses of the readers (clang only)" OFF)
 
 include(GNUInstallDirs)
 set(CMAKE_INSTALL_RPATH "${CMAKE_INSTALL_FULL_LIBDIR}")
@@ -26,7 +29,19 @@ list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(VehaeroDependencies)
 include(VehaeroWarnings)
 
+if(VEHAERO_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "VEHAERO_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++-14 "
+                        "-DCMAKE_C_COMPILER=clang-14")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 add_subdirectory(libvehaero)
+if(VEHAERO_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 if(VEHAERO_BUILD_APPS)
   add_subdirectory(apps)
 endif()

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Installs every build, test and run dependency of libvehaero on Debian bookworm (run as root).
-# Idempotent: quiet and quick when everything is already there.
+# Idempotent: quiet and quick when everything is already there. VEHAERO_FUZZ=ON adds the fuzzing tools.
 set -euo pipefail
 
 pkgs=(
@@ -11,6 +11,10 @@ pkgs=(
   python3-matplotlib python3-numpy
 )
 backports_pkgs=(libcatch2-dev)
+# VEHAERO_FUZZ=ON: also clang and the libFuzzer runtime, for scripts/run-fuzz.sh.
+if [ "${VEHAERO_FUZZ:-OFF}" = ON ]; then
+  pkgs+=(clang-14 libclang-rt-14-dev libfuzzer-14-dev)
+fi
 
 missing=()
 for p in "${pkgs[@]}" "${backports_pkgs[@]}"; do
