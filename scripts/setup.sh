@@ -2,6 +2,7 @@
 # Installs every build, test and run dependency of libvehaero on Debian bookworm (run as root).
 # Idempotent: quiet and quick when everything is already there.
 #   --with-openfoam  also Debian's OpenFOAM (v1912: checkMesh, pimpleFoam), for the side-by-side checks
+#   VEHAERO_FUZZ=ON  also the fuzzing tools (clang-14, libFuzzer), for scripts/run-fuzz.sh
 set -euo pipefail
 optional_pkgs=()
 for arg in "$@"; do
@@ -20,6 +21,10 @@ pkgs=(
   "${optional_pkgs[@]}"
 )
 backports_pkgs=(libcatch2-dev)
+# VEHAERO_FUZZ=ON: also clang and the libFuzzer runtime, for scripts/run-fuzz.sh.
+if [ "${VEHAERO_FUZZ:-OFF}" = ON ]; then
+  pkgs+=(clang-14 libclang-rt-14-dev libfuzzer-14-dev)
+fi
 
 missing=()
 for p in "${pkgs[@]}" "${backports_pkgs[@]}"; do
