@@ -470,7 +470,7 @@ int run_crosswind(const CrosswindCase& c, const CrosswindRunOptions& options, co
         io::CsvWriter::round_trip);
     for (const auto& r : kept_rows) csv->write_row(r);
   }
-  Peak Y, yaw, yaw_rate, A, Fy, Mz;
+  CrosswindPeaks peaks;
   // Rows at the first step at or after k * output_interval (a product, not a running sum, so a
   // continued run writes the rows an uninterrupted one would).
   long rows = static_cast<long>(kept_rows.size());
@@ -493,12 +493,7 @@ int run_crosswind(const CrosswindCase& c, const CrosswindRunOptions& options, co
     const auto& st = tm.state();
     const double vcw = c.gust->velocity(st.X, r.time);
     const aero::RelativeAir rel = aero::relative_air(r.motion, 0.0, vcw);
-    Y.offer(st.Y, r.time);
-    yaw.offer(st.yaw, r.time);
-    yaw_rate.offer(st.yaw_rate, r.time);
-    A.offer(st.A, r.time);
-    Fy.offer(r.loads.force.y(), r.time);
-    Mz.offer(r.loads.moment.z(), r.time);
+    peaks.offer(st, r.loads, r.time);
     const bool last = r.time >= c.duration - 1e-9;
     if (root && (r.time >= static_cast<double>(rows) * c.output_interval - 1e-9 || last) &&
         !(continuing && r.step == 0)) {
@@ -555,14 +550,7 @@ int run_crosswind(const CrosswindCase& c, const CrosswindRunOptions& options, co
                      c.path, c.title);
     o << fmt::format("nodes = {}\nranks = {}\nsteps = {}\nend_time = {}\nwall_seconds = {:.1f}\n",
                      global_mesh.num_nodes(), comm.size(), run.steps(), run.time(), wall.seconds());
-    o << fmt::format("peak_deviation_Y = {:.6f}\npeak_deviation_t = {:.4f}\n", Y.value, Y.time);
-    o << fmt::format("peak_yaw_deg = {:.6f}\npeak_yaw_t = {:.4f}\n", yaw.value * kDeg, yaw.time);
-    o << fmt::format("peak_yaw_rate_deg_s = {:.6f}\npeak_yaw_rate_t = {:.4f}\n", yaw_rate.value * kDeg,
-                     yaw_rate.time);
-    o << fmt::format("peak_steering_wheel_deg = {:.6f}\npeak_steering_wheel_t = {:.4f}\n", A.value * kDeg,
-                     A.time);
-    o << fmt::format("peak_side_force_N = {:.3f}\npeak_side_force_t = {:.4f}\n", Fy.value, Fy.time);
-    o << fmt::format("peak_yaw_moment_Nm = {:.3f}\npeak_yaw_moment_t = {:.4f}\n", Mz.value, Mz.time);
+    o << peaks.toml();
     const double per = run.steps() > 0 ? 1.0 / static_cast<double>(run.steps()) : 0.0;
     o << "\n[seconds_per_coupled_step]  # wall time per step of the coupled run, rank 0\n";
     fmt::print("  per coupled step:");

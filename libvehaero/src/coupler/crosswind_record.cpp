@@ -2,6 +2,8 @@
 
 #include <array>
 
+#include <fmt/format.h>
+
 namespace vehaero::coupler {
 namespace {
 constexpr double kDeg = 180.0 / 3.14159265358979323846;  // rad -> deg, for files people read
@@ -71,6 +73,26 @@ std::vector<std::string> crosswind_comments(const std::string& first_line) {
           "SI units; angles in degrees (psi, psi_dot, delta, A, beta_w, alpha), A = steering-wheel angle",
           "loads Fx..Mz: aerodynamic, about the CG in body axes (x forward, y left, z up); "
           "wheels FL FR ML MR RL RR: Fz load, alpha slip angle, Fx Fy in wheel axes"};
+}
+
+void CrosswindPeaks::offer(const vehicle::TruckState& st, const AeroLoads& loads, double t) {
+  Y.offer(st.Y, t);
+  yaw.offer(st.yaw, t);
+  yaw_rate.offer(st.yaw_rate, t);
+  A.offer(st.A, t);
+  Fy.offer(loads.force.y(), t);
+  Mz.offer(loads.moment.z(), t);
+}
+
+std::string CrosswindPeaks::toml() const {
+  return fmt::format("peak_deviation_Y = {:.6f}\npeak_deviation_t = {:.4f}\n", Y.value, Y.time) +
+         fmt::format("peak_yaw_deg = {:.6f}\npeak_yaw_t = {:.4f}\n", yaw.value * kDeg, yaw.time) +
+         fmt::format("peak_yaw_rate_deg_s = {:.6f}\npeak_yaw_rate_t = {:.4f}\n", yaw_rate.value * kDeg,
+                     yaw_rate.time) +
+         fmt::format("peak_steering_wheel_deg = {:.6f}\npeak_steering_wheel_t = {:.4f}\n", A.value * kDeg,
+                     A.time) +
+         fmt::format("peak_side_force_N = {:.3f}\npeak_side_force_t = {:.4f}\n", Fy.value, Fy.time) +
+         fmt::format("peak_yaw_moment_Nm = {:.3f}\npeak_yaw_moment_t = {:.4f}\n", Mz.value, Mz.time);
 }
 
 }  // namespace vehaero::coupler

@@ -60,7 +60,8 @@ int run_reduced_order_crosswind(const CrosswindCase& c, const CrosswindRunOption
       csv_path.string(), crosswind_columns(),
       crosswind_comments(fmt::format("vehaero-crosswind --aero {} time series of {}", kind, c.path)),
       io::CsvWriter::round_trip);
-  Peak Y, yaw, yaw_rate, A, Fy, Mz, beta;
+  CrosswindPeaks peaks;
+  Peak beta;
   long rows = 0;
   std::vector<double> row;
   run.add_observer([&](const StepRecord& r) {
@@ -68,12 +69,7 @@ int run_reduced_order_crosswind(const CrosswindCase& c, const CrosswindRunOption
     const double vcw = c.gust->velocity(st.X, r.time);
     const aero::RelativeAir air = aero::relative_air(r.motion, 0.0, vcw);
     beta.offer(air.beta_w, r.time);
-    Y.offer(st.Y, r.time);
-    yaw.offer(st.yaw, r.time);
-    yaw_rate.offer(st.yaw_rate, r.time);
-    A.offer(st.A, r.time);
-    Fy.offer(r.loads.force.y(), r.time);
-    Mz.offer(r.loads.moment.z(), r.time);
+    peaks.offer(st, r.loads, r.time);
     // Rows at the first step at or after k * output_interval, as the LES run's.
     if (r.time >= static_cast<double>(rows) * c.output_interval - 1e-9 || r.time >= c.duration - 1e-9) {
       crosswind_row(r.time, tm, air, vcw, r.loads, row);
@@ -94,21 +90,14 @@ int run_reduced_order_crosswind(const CrosswindCase& c, const CrosswindRunOption
                    run.time(), c.reduced.time_step);
   o << fmt::format("vehicle_speed = {}\n", c.truck.speed_control.target_speed);
   o << fmt::format("wall_seconds = {:.4f}  # the coupled loop with its outputs\n", seconds);
-  o << fmt::format("peak_deviation_Y = {:.6f}\npeak_deviation_t = {:.4f}\n", Y.value, Y.time);
-  o << fmt::format("peak_yaw_deg = {:.6f}\npeak_yaw_t = {:.4f}\n", yaw.value * kDeg, yaw.time);
-  o << fmt::format("peak_yaw_rate_deg_s = {:.6f}\npeak_yaw_rate_t = {:.4f}\n", yaw_rate.value * kDeg,
-                   yaw_rate.time);
-  o << fmt::format("peak_steering_wheel_deg = {:.6f}\npeak_steering_wheel_t = {:.4f}\n", A.value * kDeg,
-                   A.time);
-  o << fmt::format("peak_side_force_N = {:.3f}\npeak_side_force_t = {:.4f}\n", Fy.value, Fy.time);
-  o << fmt::format("peak_yaw_moment_Nm = {:.3f}\npeak_yaw_moment_t = {:.4f}\n", Mz.value, Mz.time);
+  o << peaks.toml();
   o << fmt::format("peak_beta_w_deg = {:.4f}  # at the CG\npeak_beta_w_t = {:.4f}\n", beta.value * kDeg,
                    beta.time);
   f.commit();
   fmt::print("vehaero-crosswind --aero {}: {} steps of {} s in {:.3f} s; wrote {} and {}\n", kind,
              run.steps(), c.reduced.time_step, seconds, csv_path.string(), summary.string());
-  fmt::print("  peak deviation {:.3f} m at {:.2f} s, peak yaw moment {:.0f} N m at {:.2f} s\n", Y.value,
-             Y.time, Mz.value, Mz.time);
+  fmt::print("  peak deviation {:.3f} m at {:.2f} s, peak yaw moment {:.0f} N m at {:.2f} s\n", peaks.Y.value,
+             peaks.Y.time, peaks.Mz.value, peaks.Mz.time);
   return 0;
 }
 

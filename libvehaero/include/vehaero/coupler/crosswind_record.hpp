@@ -25,6 +25,15 @@ struct Peak {
 /// Fz_, alpha_deg_, Fx_, Fy_.
 std::vector<std::string> crosswind_columns();
 
+/// The peaks a crosswind run's summary reports (signed values at the largest magnitudes).
+struct CrosswindPeaks {
+  Peak Y, yaw, yaw_rate, A, Fy, Mz;
+  /// Offers the truck's state and the loads at time t.
+  void offer(const vehicle::TruckState& st, const AeroLoads& loads, double t);
+  /// The summary's lines: peak_deviation_Y, peak_yaw_deg, ... with their times (TOML).
+  std::string toml() const;
+};
+
 /// One row of crosswind_columns() at time t: the truck's state and report, the relative air at the
 /// CG with the crosswind speed there, and the loads (body axes). `row` is resized.
 void crosswind_row(double t, const vehicle::TruckModel& truck, const aero::RelativeAir& air, double crosswind,
