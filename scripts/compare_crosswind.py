@@ -50,6 +50,30 @@ def extremum(t, y, t0, t1, sign):
     return float(y[m][i]), float(t[m][i])
 
 
+def plot_curves(output_dir, t, curves, figs, program):
+    """One figure per (file name, panels) of `figs`, a panel per (column, axis label), each with every
+    (series, line style, legend label) of `curves` against t; no figures without matplotlib."""
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        print(f"{program}: matplotlib not found, no figures")
+        return
+    for name, panels in figs:
+        fig, axes = plt.subplots(len(panels), 1, figsize=(7, 6), sharex=True)
+        for ax, (k, label) in zip(axes, panels):
+            for series, style, legend in curves:
+                ax.plot(t, series[k], style, label=legend)
+            ax.set_ylabel(label)
+            ax.grid(alpha=0.3)
+        axes[0].legend()
+        axes[-1].set_xlabel("t (s)")
+        fig.tight_layout()
+        fig.savefig(os.path.join(output_dir, name), dpi=110)
+        plt.close(fig)
+
+
 def main():
     p = argparse.ArgumentParser()
     p.add_argument("coupled")
@@ -122,28 +146,10 @@ def main():
         f.write("\n".join(md))
     print("\n".join(md))
 
-    try:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-    except ImportError:
-        print("compare_crosswind.py: matplotlib not found, no figures")
-        return 0
     figs = [("compare_fig08_loads.png", [("Mz", "yaw moment M_z (N m)"), ("Fy", "side force F_y (N)")]),
             ("compare_fig11_deviation_yaw.png", [("Y", "lateral deviation Y (m)"), ("psi_deg", "yaw angle ψ (deg)")]),
             ("compare_fig12_yaw_rate_steering.png", [("psi_dot_deg_s", "yaw rate (deg/s)"), ("A_deg", "steering-wheel angle A (deg)")])]
-    for name, panels in figs:
-        fig, axes = plt.subplots(len(panels), 1, figsize=(7, 6), sharex=True)
-        for ax, (k, label) in zip(axes, panels):
-            ax.plot(t, ci[k], label="coupled (LES)")
-            ax.plot(t, qi[k], "--", label="quasi-steady")
-            ax.set_ylabel(label)
-            ax.grid(alpha=0.3)
-        axes[0].legend()
-        axes[-1].set_xlabel("t (s)")
-        fig.tight_layout()
-        fig.savefig(os.path.join(a.output_dir, name), dpi=110)
-        plt.close(fig)
+    plot_curves(a.output_dir, t, [(ci, "-", "coupled (LES)"), (qi, "--", "quasi-steady")], figs, "compare_crosswind.py")
     return 0
 
 

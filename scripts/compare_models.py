@@ -18,6 +18,8 @@ import sys
 
 import numpy as np
 
+from compare_crosswind import plot_curves  # the same figures layout, beside this script
+
 KEYS = ("Y", "psi_deg", "A_deg", "Mz", "Fy", "psi_dot_deg_s")
 
 
@@ -128,29 +130,12 @@ def main():
         f.write("\n".join(md))
     print("\n".join(md))
 
-    try:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-    except ImportError:
-        print("compare_models.py: matplotlib not found, no figures")
-        return 0
     figs = [("models_loads.png", [("Fy", "side force F_y (N)"), ("Mz", "yaw moment M_z (N m)")]),
             ("models_deviation_yaw.png", [("Y", "lateral deviation Y (m)"), ("psi_deg", "yaw angle ψ (deg)")]),
             ("models_yaw_rate_steering.png", [("psi_dot_deg_s", "yaw rate (deg/s)"), ("A_deg", "steering-wheel angle A (deg)")])]
-    styles = {"les": ("-", "coupled LES"), "quasi_steady": ("--", "quasi-steady"), "strip": ("-.", "strip model")}
-    for name, panels in figs:
-        fig, axes = plt.subplots(len(panels), 1, figsize=(7, 6), sharex=True)
-        for ax, (k, label) in zip(axes, panels):
-            for n, (ls, lab) in styles.items():
-                ax.plot(t, series[n][k], ls, label=lab)
-            ax.set_ylabel(label)
-            ax.grid(alpha=0.3)
-        axes[0].legend()
-        axes[-1].set_xlabel("t (s)")
-        fig.tight_layout()
-        fig.savefig(os.path.join(a.output_dir, name), dpi=110)
-        plt.close(fig)
+    curves = [(series["les"], "-", "coupled LES"), (series["quasi_steady"], "--", "quasi-steady"),
+              (series["strip"], "-.", "strip model")]
+    plot_curves(a.output_dir, t, curves, figs, "compare_models.py")
     return 0
 
 
