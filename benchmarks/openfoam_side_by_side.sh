@@ -50,53 +50,8 @@ work=$(cd "$work" && pwd)
 grep -E "^ *nodes|^ *elements" "$work/mesh.log" | head -2 || true
 
 # ---- vehaero-flow ---------------------------------------------------------------------------
-cat > "$work/vehaero/case.toml" <<EOF
-[mesh]
-file = "$work/truck.cgns"
-
-[flow]
-density = 1.2
-kinematic_viscosity = 1.5e-5
-
-[flow.pressure]
-rtol = 1e-6
-
-[[flow.boundary]]
-patch = "inlet"
-type = "velocity_inlet"
-velocity = [-25.1, 0.0, 0.0]
-[[flow.boundary]]
-patch = "outlet"
-type = "outlet"
-[[flow.boundary]]
-patch = "side_windward"
-type = "free_slip"
-[[flow.boundary]]
-patch = "side_leeward"
-type = "free_slip"
-[[flow.boundary]]
-patch = "top"
-type = "free_slip"
-[[flow.boundary]]
-patch = "bottom"
-type = "free_slip"
-[[flow.boundary]]
-patch = "vehicle"
-type = "no_slip"
-
-[les]
-model = "smagorinsky"
-coefficient = 0.15
-
-[run]
-end_time = $sim_time
-initial_velocity = [-25.1, 0.0, 0.0]
-progress_interval = 10
-
-[output]
-history = "history.csv"
-history_interval = 1
-EOF
+source benchmarks/support/truck_les_case.sh
+write_truck_les_case "$work/vehaero/case.toml" "$work/truck.cgns" "$sim_time"
 launcher=()
 [ "$ranks" -gt 1 ] && launcher=(mpiexec -np "$ranks")
 "${launcher[@]}" "$build/apps/vehaero-flow" "$work/vehaero/case.toml" --output-dir "$work/vehaero" \

@@ -36,6 +36,7 @@ dt = 5e-5
 [flow.pressure]
 mode = "fixed_iterations"
 iterations = 200
+preconditioner = "gamg"
 options = "-pressure_pc_type icc"
 [[flow.boundary]]
 patch = "inlet"
@@ -62,6 +63,7 @@ velocity = [0, 1, 0]
   CHECK(s.pressure.mode == flow::PressureSolverSettings::Mode::fixed_iterations);
   CHECK(s.pressure.iterations == 200);
   CHECK(s.pressure.petsc_options == "-pressure_pc_type icc");
+  CHECK(s.pressure.preconditioner == flow::PressureSolverSettings::Preconditioner::gamg);
   CHECK(s.boundary.at("inlet").inlet(Vec3::Zero(), 3.0) == Vec3(25.1, 0, 0));
   CHECK(s.boundary.at("outlet").outlet_pressure == 10.0);
   CHECK(s.boundary.at("walls").wall_velocity == Vec3(0, 1, 0));
@@ -85,6 +87,9 @@ type = "free_slip"
   CHECK_THAT(message_of("[flow]\nskew_flux_memory = 1.5\n" + bcs),
              ContainsSubstring("skew_flux_memory") && ContainsSubstring("case.toml:2"));
   CHECK_THAT(message_of("[flow]\nviscosity = 1\n" + bcs), ContainsSubstring("viscosity"));
+  CHECK_THAT(message_of("[flow]\n[flow.pressure]\npreconditioner = \"amg\"\n" + bcs),
+             ContainsSubstring("preconditioner") && ContainsSubstring("boomeramg") &&
+                 ContainsSubstring("case.toml:3"));
   CHECK_THAT(message_of("[flow]\n" + bcs + "[[flow.boundary]]\npatch = \"roof\"\ntype = \"no_slip\"\n"),
              ContainsSubstring("roof"));
   CHECK_THAT(message_of("[flow]\n" + bcs + "[[flow.boundary]]\npatch = \"walls\"\ntype = \"no_slip\"\n"),

@@ -201,3 +201,124 @@ TEST_CASE("re-assembly after the nodes move", "[flow][poisson]") {
   for (Index n = 0; n < g2.num_nodes; ++n) err = vehaero::test::max_finite(err, std::abs(hp(n) - hpl(n)));
   CHECK(err < 1e-9);
 }
+
+TEST_CASE("every preconditioner solves to the tolerance, and says what it runs", "[flow][poisson]") {
+  using P = PressureSolverSettings::Preconditioner;
+  const auto which = GENERATE(P::icc, P::gamg, P::boomeramg);
+  const auto elements = GENERATE(mesh::BoxElements::hexa, mesh::BoxElements::tetra);
+  CAPTURE(flow::name(which), mesh::name(elements));
+  const auto t = test::make_test_box(elements, 10, 0.2);
+  PressureSolverSettings settings;
+  settings.preconditioner = which;
+  settings.rtol = 1e-9;
+  // The options prefix is per preconditioner so that the defaults one sets cannot reach another.
+  settings.options_prefix = std::string("pc_") + flow::name(which) + "_";
+  PressurePoisson solver(t.geom, boundary_nodes(t), settings);
+  const std::string expected = which == P::icc ? "cg + icc" : which == P::gamg ? "cg + gamg" : "cg + hypre boomeramg";
+  CHECK(solver.describe() == expected);
+  const auto rhs = volume_times(t, [](const Vec3& x) { return std::sin(kPi * x[0]) + x[1] * x[2]; });
+  auto p = fv::make_scalar("p", t.geom.num_nodes);
+  const auto report = solver.solve(rhs, p);
+  CAPTURE(report.iterations, report.relative_residual);
+  CHECK(report.converged);
+  // The true residual: CG's test is on the unpreconditioned residual, so it holds up to round-off.
+  CHECK(report.relative_residual <= 1.0001e-9);
+  // The multigrids need far fewer iterations than ICC(0) on the same problem.
+  if (which != P::icc) CHECK(report.iterations <= 15);
+}
+
+TEST_CASE("automatic preconditioner: ICC for the paper's fixed iterations, the measured best otherwise",
+          "[flow][poisson]") {
+  using P = PressureSolverSettings::Preconditioner;
+  PressureSolverSettings s;
+  s.mode = PressureSolverSettings::Mode::fixed_iterations;
+  CHECK(flow::resolved_preconditioner(s, 6) == P::icc);
+  s.mode = PressureSolverSettings::Mode::relative_tolerance;
+  CHECK(flow::resolved_preconditioner(s, 6) == P::boomeramg);
+  CHECK(flow::resolved_preconditioner(s, 14) == P::gamg);
+  s.preconditioner = P::gamg;
+  CHECK(flow::resolved_preconditioner(s, 6) == P::gamg);
+  // What the solver counts: a hexahedral box has at most 6 couplings per row (fewer at the
+  // boundary), a Kuhn-tetrahedral one 14 inside.
+  for (const auto elements : {mesh::BoxElements::hexa, mesh::BoxElements::tetra}) {
+    const auto t = test::make_test_box(elements, 8, 0.0);
+    PressureSolverSettings a;
+    a.options_prefix = std::string("auto_") + std::string(mesh::name(elements)) + "_";
+    PressurePoisson solver(t.geom, {0}, a);
+    CAPTURE(mesh::name(elements), solver.couplings_per_row());
+    if (elements == mesh::BoxElements::hexa) {
+      CHECK(solver.couplings_per_row() <= 6);
+      CHECK(solver.preconditioner() == P::boomeramg);
+      CHECK(solver.describe() == "cg + hypre boomeramg");
+    } else {
+      CHECK(solver.couplings_per_row() > 10);
+      CHECK(solver.preconditioner() == P::gamg);
+      CHECK(solver.describe() == "cg + gamg");
+    }
+  }
+}
+
+TEST_CASE("a re-assembled matrix keeps the preconditioner until CG slows down", "[flow][poisson]") {
+  using P = PressureSolverSettings::Preconditioner;
+  const auto which = GENERATE(P::icc, P::gamg, P::boomeramg);
+  CAPTURE(flow::name(which));
+  const auto t = test::make_test_box(mesh::BoxElements::hexa, 8, 0.1);
+  auto moved_by = [&](Real stretch) {
+    auto m = t.mesh;
+    for (auto& x : m.points) x[0] *= stretch;
+    return fv::make_geometry(m.points, mesh::build_dual_geometry(m));
+  };
+  const auto rhs = volume_times(t, [](const Vec3& x) { return std::cos(kPi * x[0]) * x[1]; });
+  PressureSolverSettings settings;
+  settings.preconditioner = which;
+  settings.rtol = 1e-10;
+  settings.options_prefix = std::string("reuse_") + flow::name(which) + "_";
+  const auto fixed = boundary_nodes(t);
+  SECTION("kept across small moves, solves still to the tolerance") {
+    PressurePoisson solver(t.geom, fixed, settings);
+    auto p = fv::make_scalar("p", t.geom.num_nodes);
+    const int first = solver.solve(rhs, p).iterations;
+    const auto g1 = moved_by(1.01);
+    for (int k = 0; k < 3; ++k) {
+      solver.assemble(g1);
+      Kokkos::deep_copy(p, 0.0);
+      const auto r = solver.solve(rhs, p);
+      CAPTURE(k, first, r.iterations);
+      CHECK(r.converged);
+      CHECK(r.relative_residual <= 1.0001e-10);
+      CHECK(r.iterations <= 1.5 * first + 2);
+    }
+    CHECK(solver.preconditioner_use().builds == 1);
+    CHECK(solver.preconditioner_use().reuses == 3);
+  }
+  SECTION("rebuilt after a solve that needed more iterations than the ratio allows") {
+    settings.rebuild_iteration_ratio = 0;  // any solve after the first asks for a rebuild (> 0 x + 2)
+    PressurePoisson solver(t.geom, fixed, settings);
+    auto p = fv::make_scalar("p", t.geom.num_nodes);
+    solver.solve(rhs, p);  // the reference count
+    const auto g1 = moved_by(1.01);
+    solver.assemble(g1);  // kept
+    Kokkos::deep_copy(p, 0.0);
+    REQUIRE(solver.solve(rhs, p).iterations > 2);  // asks for a rebuild
+    solver.assemble(g1);                           // rebuilt
+    CHECK(solver.preconditioner_use().builds == 2);
+    CHECK(solver.preconditioner_use().reuses == 1);
+  }
+  SECTION("without re-use, and in fixed-iteration mode, every assembly builds it") {
+    for (const bool fixed_mode : {false, true}) {
+      CAPTURE(fixed_mode);
+      auto s = settings;
+      s.reuse_preconditioner = fixed_mode;  // fixed-iteration mode builds it even when re-use is on
+      if (fixed_mode) {
+        s.mode = PressureSolverSettings::Mode::fixed_iterations;
+        s.preconditioner = P::icc;
+      }
+      PressurePoisson solver(t.geom, fixed, s);
+      const auto g1 = moved_by(1.01);
+      solver.assemble(g1);
+      solver.assemble(g1);
+      CHECK(solver.preconditioner_use().builds == 3);
+      CHECK(solver.preconditioner_use().reuses == 0);
+    }
+  }
+}

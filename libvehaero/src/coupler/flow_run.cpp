@@ -407,6 +407,8 @@ int run_flow_case(flow::FlowCase c, const FlowRunOptions& options, const Communi
         d.global.num_elements(), comm.size(), comm.size() > 1 ? "s" : "", setup_timer.seconds(),
         restart.empty() ? "" : fmt::format(", restarted at step {} (t = {:.6g})", state.step, state.time));
     if (c.flow.les.model) fmt::print("  LES closure: {}\n", c.flow.les.model->describe());
+    fmt::print("  pressure: {} ({:.1f} couplings per row), matrix + preconditioner {:.3f} s\n",
+               solver.pressure_solver_description(), solver.pressure_couplings_per_row(), solver.assembly_seconds());
     for (std::size_t k = 0; k < c.probes.size(); ++k) {
       const Vec3& x = d.global.points[static_cast<std::size_t>(probes.node[k])];
       fmt::print("  probe {} at node {} ({:.6g}, {:.6g}, {:.6g})\n", c.probes[k].name, probes.node[k], x[0],

@@ -84,6 +84,14 @@ FlowSettings read_flow_settings(const CaseTable& t, const std::vector<std::strin
       s.pressure.max_iterations =
           static_cast<int>(p->get_int("max_iterations", s.pressure.max_iterations, Range::at_least(1)));
     }
+    {
+      using P = PressureSolverSettings::Preconditioner;
+      const std::string pc = p->get_choice("preconditioner", {"automatic", "icc", "gamg", "boomeramg"}, "automatic");
+      s.pressure.preconditioner = pc == "icc"         ? P::icc
+                                  : pc == "gamg"      ? P::gamg
+                                  : pc == "boomeramg" ? P::boomeramg
+                                                      : P::automatic;
+    }
     s.pressure.options_prefix = p->get_string("prefix", s.pressure.options_prefix);
     s.pressure.petsc_options = p->get_string("options", s.pressure.petsc_options);
     s.neumann = p->get_choice("neumann", {"null_space", "reference_node"}, "null_space") == "reference_node"

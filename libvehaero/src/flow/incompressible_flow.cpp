@@ -478,6 +478,18 @@ Real IncompressibleFlow::assembly_seconds() const {
   return impl_->assembly_seconds;
 }
 
+std::string IncompressibleFlow::pressure_solver_description() const {
+  return impl_->projection->poisson().describe();
+}
+
+Real IncompressibleFlow::pressure_couplings_per_row() const {
+  return impl_->projection->poisson().couplings_per_row();
+}
+
+PreconditionerUse IncompressibleFlow::pressure_preconditioner_use() const {
+  return impl_->projection->poisson().preconditioner_use();
+}
+
 void StepTimes::accumulate(PhaseTimers& timers) const {
   timers.add("flow.closure", closure);
   timers.add("flow.mesh_motion", mesh_motion);

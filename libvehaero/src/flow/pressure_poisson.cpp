@@ -20,7 +20,76 @@ void check(PetscErrorCode ierr, const char* what) {
   }
 }
 
+// Sets `-<prefix><key> value` in PETSc's options database unless the user has set it (case file or
+// command line): our defaults, the user's choice wins.
+void default_option(const std::string& prefix, const char* key, const char* value) {
+  const std::string name = "-" + prefix + key;
+  PetscBool set = PETSC_FALSE;
+  check(PetscOptionsHasName(nullptr, nullptr, name.c_str(), &set), "PetscOptionsHasName");
+  if (!set) check(PetscOptionsSetValue(nullptr, name.c_str(), value), "PetscOptionsSetValue");
+}
+
+void set_up_preconditioner(PC pc, PressureSolverSettings::Preconditioner which, const std::string& prefix,
+                           int ranks) {
+  using P = PressureSolverSettings::Preconditioner;
+  switch (which) {
+    case P::icc:
+      if (ranks > 1) {
+        // ICC is sequential: one block per rank, ICC(0) inside.
+        check(PCSetType(pc, PCBJACOBI), "PCSetType");
+        default_option(prefix, "sub_pc_type", "icc");
+      } else {
+        check(PCSetType(pc, PCICC), "PCSetType");
+      }
+      break;
+    case P::gamg:
+      check(PCSetType(pc, PCGAMG), "PCSetType");
+      // Dropping couplings below 1 % of the diagonal's scale lets the aggregates follow the
+      // stretched cells near walls (PETSc's default keeps them all: 2.6x the iterations on the
+      // hexa truck mesh, docs/performance.md).
+      default_option(prefix, "pc_gamg_threshold", "0.01");
+      // A moving mesh changes the matrix every step, not its graph: keep the prolongators and
+      // recompute only the Galerkin coarse operators (docs/performance.md measures both).
+      default_option(prefix, "pc_gamg_reuse_interpolation", "true");
+      break;
+    case P::boomeramg:
+      check(PCSetType(pc, PCHYPRE), "PCSetType");
+      check(PCHYPRESetType(pc, "boomeramg"), "PCHYPRESetType");
+      // hypre's defaults (Falgout coarsening, classical interpolation) build dense coarse levels
+      // on these 3-D operators; HMIS + ext+i, interpolation truncated to 4 entries, one level of
+      // aggressive coarsening and strong threshold 0.25 were the fastest in the LES step on the
+      // tetra, hexa and mixed truck meshes (docs/performance.md, "Pressure solver sweep").
+      default_option(prefix, "pc_hypre_boomeramg_coarsen_type", "HMIS");
+      default_option(prefix, "pc_hypre_boomeramg_interp_type", "ext+i");
+      default_option(prefix, "pc_hypre_boomeramg_P_max", "4");
+      default_option(prefix, "pc_hypre_boomeramg_agg_nl", "1");
+      default_option(prefix, "pc_hypre_boomeramg_strong_threshold", "0.25");
+      break;
+    case P::automatic:
+      throw Error("pressure solver: unresolved preconditioner");
+  }
+}
+
 }  // namespace
+
+PressureSolverSettings::Preconditioner resolved_preconditioner(const PressureSolverSettings& settings,
+                                                               Real couplings_per_row) {
+  using P = PressureSolverSettings::Preconditioner;
+  if (settings.preconditioner != P::automatic) return settings.preconditioner;
+  if (settings.mode == PressureSolverSettings::Mode::fixed_iterations) return P::icc;
+  return couplings_per_row <= kSparseStencilCouplings ? P::boomeramg : P::gamg;
+}
+
+const char* name(PressureSolverSettings::Preconditioner preconditioner) {
+  using P = PressureSolverSettings::Preconditioner;
+  switch (preconditioner) {
+    case P::automatic: return "automatic";
+    case P::icc: return "icc";
+    case P::gamg: return "gamg";
+    case P::boomeramg: return "boomeramg";
+  }
+  return "?";
+}
 
 ParallelLayout make_parallel_layout(const mesh::DistributedMesh& dm, const mesh::HaloExchange& exchange) {
   ParallelLayout layout;
@@ -62,6 +131,13 @@ struct PressurePoisson::Impl {
   KSP ksp = nullptr;
   MatNullSpace null_space = nullptr;
   Real assembly_seconds = 0;  // last fill_matrix(), preconditioner set-up included
+  // Re-use of the preconditioner across re-assemblies (moving mesh): see PressureSolverSettings.
+  Real couplings_per_row = 0;  // mean off-diagonal entries per matrix row (the stencil's size)
+  PressureSolverSettings::Preconditioner preconditioner{};  // resolved
+  bool preconditioner_built = false;
+  bool rebuild_requested = false;
+  int iterations_after_build = -1;  // CG iterations of the first solve after the last build
+  int builds = 0, reuses = 0;
 
   ~Impl() {
     if (null_space) MatNullSpaceDestroy(&null_space);
@@ -112,9 +188,24 @@ struct PressurePoisson::Impl {
     check(MatAssemblyBegin(A, MAT_FINAL_ASSEMBLY), "MatAssemblyBegin");
     check(MatAssemblyEnd(A, MAT_FINAL_ASSEMBLY), "MatAssemblyEnd");
     check(KSPSetOperators(ksp, A, A), "KSPSetOperators");
-    // Factorise the preconditioner now, so that its cost is part of the (re-)assembly and not of
-    // the next step's solve.
+    // A moved mesh changes the matrix a little per step: CG with the previous preconditioner still
+    // converges (it is symmetric positive definite), so it is kept until CG slows down.
+    const bool reuse = preconditioner_built && settings.reuse_preconditioner && !rebuild_requested &&
+                       settings.mode == PressureSolverSettings::Mode::relative_tolerance;
+    PC pc = nullptr;
+    check(KSPGetPC(ksp, &pc), "KSPGetPC");
+    check(PCSetReusePreconditioner(pc, reuse ? PETSC_TRUE : PETSC_FALSE), "PCSetReusePreconditioner");
+    // Build the preconditioner now, so that its cost is part of the (re-)assembly and not of the
+    // next step's solve.
     check(KSPSetUp(ksp), "KSPSetUp");
+    if (reuse) {
+      ++reuses;
+    } else {
+      ++builds;
+      preconditioner_built = true;
+      rebuild_requested = false;
+      iterations_after_build = -1;
+    }
     assembly_seconds = timer.seconds();
   }
 };
@@ -197,16 +288,15 @@ PressurePoisson::PressurePoisson(const fv::Geometry& g, std::vector<Index> fixed
   check(KSPSetType(m.ksp, KSPCG), "KSPSetType");
   PC pc = nullptr;
   check(KSPGetPC(m.ksp, &pc), "KSPGetPC");
-  if (comm.size() > 1) {
-    // ICC is sequential: one block per rank, ICC(0) inside (unless the user chose otherwise).
-    check(PCSetType(pc, PCBJACOBI), "PCSetType");
-    const std::string sub = "-" + m.settings.options_prefix + "sub_pc_type";
-    PetscBool set = PETSC_FALSE;
-    check(PetscOptionsHasName(nullptr, nullptr, sub.c_str(), &set), "PetscOptionsHasName");
-    if (!set) check(PetscOptionsSetValue(nullptr, sub.c_str(), "icc"), "PetscOptionsSetValue");
-  } else {
-    check(PCSetType(pc, PCICC), "PCSetType");
+  {
+    long long couplings = 0;
+    for (Index i = 0; i < m.n_owned; ++i)
+      couplings += d_nnz[static_cast<std::size_t>(i)] - 1 + o_nnz[static_cast<std::size_t>(i)];
+    const long long rows = comm.sum(static_cast<long long>(m.n_owned));
+    m.couplings_per_row = rows > 0 ? static_cast<Real>(comm.sum(couplings)) / static_cast<Real>(rows) : 0;
   }
+  m.preconditioner = resolved_preconditioner(m.settings, m.couplings_per_row);
+  set_up_preconditioner(pc, m.preconditioner, m.settings.options_prefix, comm.size());
   check(KSPSetInitialGuessNonzero(m.ksp, PETSC_TRUE), "KSPSetInitialGuessNonzero");
   if (m.settings.mode == PressureSolverSettings::Mode::fixed_iterations) {
     // Exactly N iterations: no residual norm is computed and no convergence test is made.
@@ -236,6 +326,41 @@ void PressurePoisson::assemble(const fv::Geometry& g) {
 
 Real PressurePoisson::assembly_seconds() const {
   return impl_->assembly_seconds;
+}
+
+std::string PressurePoisson::describe() const {
+  KSPType ksp_type = nullptr;
+  check(KSPGetType(impl_->ksp, &ksp_type), "KSPGetType");
+  PC pc = nullptr;
+  check(KSPGetPC(impl_->ksp, &pc), "KSPGetPC");
+  PCType pc_type = nullptr;
+  check(PCGetType(pc, &pc_type), "PCGetType");
+  std::string text = fmt::format("{} + {}", ksp_type ? ksp_type : "?", pc_type ? pc_type : "none");
+  if (pc_type && std::string(pc_type) == PCHYPRE) {
+    const char* hypre = nullptr;
+    check(PCHYPREGetType(pc, &hypre), "PCHYPREGetType");
+    if (hypre) text += std::string(" ") + hypre;
+  }
+  if (pc_type && std::string(pc_type) == PCBJACOBI) {
+    const std::string sub = "-" + impl_->settings.options_prefix + "sub_pc_type";
+    char value[64] = {};
+    PetscBool set = PETSC_FALSE;
+    check(PetscOptionsGetString(nullptr, nullptr, sub.c_str(), value, sizeof value, &set), "PetscOptionsGetString");
+    text += std::string("/") + (set ? value : "ilu");
+  }
+  return text;
+}
+
+PressureSolverSettings::Preconditioner PressurePoisson::preconditioner() const {
+  return impl_->preconditioner;
+}
+
+Real PressurePoisson::couplings_per_row() const {
+  return impl_->couplings_per_row;
+}
+
+PreconditionerUse PressurePoisson::preconditioner_use() const {
+  return {impl_->builds, impl_->reuses};
 }
 
 const PressureSolverSettings& PressurePoisson::settings() const {
@@ -286,6 +411,10 @@ PressureSolveReport PressurePoisson::solve(const fv::ScalarField& rhs, const fv:
   KSPConvergedReason reason;
   check(KSPGetConvergedReason(m.ksp, &reason), "KSPGetConvergedReason");
   report.converged = reason > 0;
+  if (m.iterations_after_build < 0)
+    m.iterations_after_build = report.iterations;
+  else if (report.iterations > m.settings.rebuild_iteration_ratio * m.iterations_after_build + 2)
+    m.rebuild_requested = true;  // taken up by the next assemble()
   // True residual (one extra matrix product; also reported in fixed-iteration mode).
   PetscReal bnorm = 0, rnorm = 0;
   check(MatMult(m.A, m.x, m.r), "MatMult");

@@ -21,6 +21,7 @@ class PressureProjection {
   /// The nodes moved (same topology): re-assemble the matrix and refresh the preconditioner.
   void assemble(const fv::Geometry& geo);
   Real assembly_seconds() const { return poisson_->assembly_seconds(); }
+  const PressurePoisson& poisson() const { return *poisson_; }
 
   /// Projects the predicted fluxes (mdot, mb) of a step of length dt onto divergence-free ones and
   /// returns p' in `pc` (with current ghosts), whose values on input are the initial guess.

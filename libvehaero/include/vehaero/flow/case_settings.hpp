@@ -20,6 +20,7 @@
 //   mode = "tolerance"             # or "fixed_iterations" (then iterations = 200)
 //   rtol = 1e-8
 //   max_iterations = 10000
+//   preconditioner = "automatic"   # or "icc", "gamg", "boomeramg" (automatic: pressure_poisson.hpp)
 //   prefix = "pressure_"           # PETSc options prefix
 //   options = "-pressure_pc_type gamg"
 //   neumann = "null_space"         # or "reference_node" (closed domains)

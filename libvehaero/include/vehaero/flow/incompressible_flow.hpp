@@ -302,6 +302,12 @@ class IncompressibleFlow {
   /// restore's mesh move): boundary classification, diffusion rates, convection region, pressure
   /// matrix and preconditioner.
   Real assembly_seconds() const;
+  /// The pressure solver as PETSc runs it ("CG + hypre boomeramg", ...) and how often its
+  /// preconditioner was built.
+  std::string pressure_solver_description() const;
+  PreconditionerUse pressure_preconditioner_use() const;
+  /// Mean off-diagonal entries per row of the pressure matrix (what `automatic` chooses by).
+  Real pressure_couplings_per_row() const;
 
   /// Wall data for the LES closure from the mesh the geometry was made of (same node numbering;
   /// a folded periodic mesh: the overload below): the wall distance of every node to the LES wall patches

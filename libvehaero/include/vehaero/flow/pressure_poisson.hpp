@@ -30,6 +30,22 @@ struct PressureSolverSettings {
     relative_tolerance,  ///< until ||b - K x|| <= rtol ||b|| (unpreconditioned residual)
   };
   Mode mode = Mode::relative_tolerance;
+  /// The preconditioner of CG. `automatic`: ICC(0) in fixed_iterations mode (the paper's ICCG), else
+  /// the fastest measured for the LES step on the matrix's kind of mesh (resolved_preconditioner;
+  /// docs/performance.md, "Pressure solver sweep").
+  enum class Preconditioner {
+    automatic,
+    icc,        ///< ICC(0); block Jacobi with ICC(0) per rank on several ranks
+    gamg,       ///< PETSc's smoothed-aggregation AMG (GAMG)
+    boomeramg,  ///< hypre's BoomerAMG
+  };
+  Preconditioner preconditioner = Preconditioner::automatic;
+  /// relative_tolerance mode, on re-assembly (moving mesh): keep the last preconditioner while CG
+  /// needs at most rebuild_iteration_ratio x (+2) the iterations of the first solve after it was
+  /// built; the next assembly after a slower solve builds it anew. Without re-use (and always in
+  /// fixed_iterations mode) every assembly builds it.
+  bool reuse_preconditioner = true;
+  Real rebuild_iteration_ratio = 1.5;
   int iterations = 200;        ///< fixed_iterations mode
   Real rtol = 1e-10;           ///< relative_tolerance mode
   int max_iterations = 10000;  ///< relative_tolerance mode
@@ -39,6 +55,17 @@ struct PressureSolverSettings {
   /// prefix ("-pressure_ksp_type gmres"). Options given on the command line work the same way.
   std::string petsc_options;
 };
+
+/// `automatic` in the LES step (relative_tolerance mode) is the preconditioner measured fastest for
+/// the matrix's stencil: BoomerAMG for sparse stencils (hexahedral meshes: 6 couplings per row;
+/// mixed), GAMG for dense ones (tetrahedral meshes: about 14). The boundary between the two:
+inline constexpr Real kSparseStencilCouplings = 10;
+/// The preconditioner `automatic` stands for, given the mode and the mean number of off-diagonal
+/// entries per matrix row; ICC(0) in fixed_iterations mode (the paper's ICCG).
+PressureSolverSettings::Preconditioner resolved_preconditioner(const PressureSolverSettings& settings,
+                                                               Real couplings_per_row);
+/// "icc", "gamg", "boomeramg" (and "automatic").
+const char* name(PressureSolverSettings::Preconditioner preconditioner);
 
 /// What to do with a pure Neumann system (no prescribed node).
 enum class NeumannHandling {
@@ -69,9 +96,15 @@ struct ParallelLayout {
 /// num_owned_r) in their local order. Collective over dm.comm. `exchange` must outlive the layout.
 ParallelLayout make_parallel_layout(const mesh::DistributedMesh& dm, const mesh::HaloExchange& exchange);
 
+/// How often the preconditioner was built and how often a re-assembly kept the previous one.
+struct PreconditionerUse {
+  int builds = 0;
+  int reuses = 0;
+};
+
 class PressurePoisson {
  public:
-  /// Sets up matrix, preconditioner (ICC(0); block Jacobi + ICC(0) on several ranks) and CG.
+  /// Sets up matrix, preconditioner (settings.preconditioner) and CG.
   /// `fixed_nodes`: owned nodes whose value is prescribed (their value in the solution vector on
   /// input of solve() is kept). `layout`: null on one rank, else the partitioned mesh's layout
   /// (it must outlive the solver). Collective over the layout's communicator.
@@ -83,10 +116,18 @@ class PressurePoisson {
   PressurePoisson& operator=(const PressurePoisson&) = delete;
 
   /// Re-assembles the matrix from moved geometry (same edges) and refreshes the preconditioner
-  /// (the factorisation is done here, not in the next solve()).
+  /// (done here, not in the next solve(); GAMG keeps its interpolation and recomputes only the
+  /// coarse operators).
   void assemble(const fv::Geometry& geometry);
   /// Wall seconds of the last matrix assembly and preconditioner set-up (constructor or assemble()).
   Real assembly_seconds() const;
+  PreconditionerUse preconditioner_use() const;
+  /// The preconditioner chosen (automatic resolved) and the mean off-diagonal entries per row.
+  PressureSolverSettings::Preconditioner preconditioner() const;
+  Real couplings_per_row() const;
+  /// "CG + icc", "CG + gamg", "CG + hypre boomeramg", "CG + bjacobi/icc" (what PETSc runs, after
+  /// the command line's options).
+  std::string describe() const;
 
   /// Solves K x = rhs on the free nodes, x = input value on fixed nodes. `x` holds the initial
   /// guess on input (owned values are read, ghosts refreshed on output); `rhs` is read at owned
