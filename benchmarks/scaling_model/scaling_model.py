@@ -7,12 +7,17 @@ Reads measured inputs (written by benchmarks/scaling_model/measure.sh into input
   pingpong.csv                    MPI ping-pong and allreduce times of this machine (bench_mpi_pingpong)
   flow_step_1rank_<N>.txt         one-rank bench_flow_step logs at ~100 k, 400 k, 1 M nodes: the
                                   phase split, the solvers' iterations and times, GAMG's levels
-  flow_step_pair<k>_<r>rank_400000.txt, partitions_400k_tetra.csv
-                                  1- and 2-rank runs at 400 k nodes and its 2-part partition (the check)
+  flow_step_1rank_1000000_logview.txt
+                                  the same at 1 M nodes with -log_view and no solver comparison: the
+                                  pressure solve inside the steps (the per-node step and ICCG costs)
+  les_step_1rank_400000.txt       bench_les_step: the LES closure's added cost per node-step
+  flow_step_pair<k>_<r>rank_400000.txt, partitions_400k_tetra.csv, partitions_1M_tetra.csv
+                                  1- and 2-rank runs at 400 k nodes and 2-part partitions (the check)
 
 Model of the time of one step on P ranks (max over parts where a part's own numbers enter):
-  compute   = (c_step + c_it * iterations) * N * w_max / W
-              c_step: measured non-solve seconds per node-step (kernels + other) on one rank;
+  compute   = (c_step + c_closure + c_it * iterations) * N * w_max / W
+              c_step: measured non-solve seconds per node-step on one rank (step - in-step solve);
+              c_closure: the LES closure's added seconds per node-step;
               c_it: measured pressure-solve seconds per node per CG iteration on one rank;
               w_max / W: the busiest part's share of the work weights (1 + edges per node: the
               pressure matrix's non-zeros and the edge loops' work, mesh::node_work_weights)
