@@ -98,7 +98,8 @@ def read_partitions(path):
     need = ["nparts", "part", "owned", "weight", "local_edges", "ghosts", "neighbours", "sent", "largest_message"]
     if reader.fieldnames is None or any(k not in reader.fieldnames for k in need):
         fail(f"{path}: expected the columns {','.join(need)}")
-    for line, r in enumerate(reader, start=2):
+    first = 2 + sum(1 for ln in lines if ln.startswith("#"))  # file line of the first row (comments on top)
+    for line, r in enumerate(reader, start=first):
         try:
             rows.append([int(r[k]) for k in need])
         except (TypeError, ValueError):
@@ -530,6 +531,20 @@ time steps: 5 timed (after 2 untimed), 200 fixed CG iterations per pressure solv
           "-log_view: in-step solve (1.11 - 6 x 0.08) / 7 = 0.09 s, the rest of the 0.1 s step non-solve")
     r["ksp_solve_count"] = 12
     check(in_step_solve(r) is None, "-log_view with an unexpected KSPSolve count is not used")
+    # Bad partition files are refused with the file and line named.
+    head = "# test, 8 nodes\nnparts,part,owned,weight,local_edges,ghosts,neighbours,sent,largest_message\n"
+    for body, expect in (("2,0,4,10,5,1,1,1,1\n", "1 rows for 2 parts"),
+                         ("2,0,4,10,5,1,1,1,1\n2,1,x,10,5,1,1,1,1\n", "line 4: not an integer row"),
+                         ("2,0,4,10,5,1,1,1,1\n2,1,3,10,5,1,1,1,1\n", "header says 8 nodes, the parts own 7")):
+        with tempfile.NamedTemporaryFile("w", suffix=".csv", delete=False) as f:
+            f.write(head + body)
+        try:
+            read_partitions(f.name)
+            msg = ""
+        except SystemExit as e:
+            msg = str(e)
+        os.unlink(f.name)
+        check(f.name in msg and expect in msg, f"bad partition file refused: '{expect}'")
     print("self-test passed" if ok else "self-test FAILED")
     return 0 if ok else 1
 
