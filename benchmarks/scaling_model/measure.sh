@@ -3,17 +3,20 @@
 #
 #   bash benchmarks/scaling_model/measure.sh [BUILD_DIR] [STEP...]
 #
-# BUILD_DIR (default build) is a Release build with the benchmarks. STEP is any of partitions,
-# pingpong, phases, instep, les, pairs (default: all, in that order). Everything runs one after the other under
-# nice -n 10 (the partitions of the 3.3 M-node mesh take minutes and several GB; a 1 M-node step
+# BUILD_DIR (default: the repository's build/) is a Release build with the benchmarks. STEP is any
+# of partitions, pingpong, phases, instep, les, pairs (default: all, in that order). Everything runs
+# one after the other under nice -n 10 (the partitions of the 3.3 M-node mesh take minutes and several GB; a 1 M-node step
 # with the solver comparison a few minutes).
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
-build=${1:-build}
+build=${1:-$here/../../build}  # relative paths are relative to the current directory
 shift || true
 steps=("$@")
 [ ${#steps[@]} -eq 0 ] && steps=(partitions pingpong phases instep les pairs)
 bench=$build/benchmarks
+for b in bench_partition_parts bench_mpi_pingpong bench_flow_step bench_les_step; do
+  [ -x "$bench/$b" ] || { echo "measure.sh: no $bench/$b (build the benchmarks first)" >&2; exit 1; }
+done
 out=$here/inputs
 mkdir -p "$out"
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
