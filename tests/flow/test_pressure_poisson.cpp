@@ -239,9 +239,9 @@ TEST_CASE("automatic preconditioner: ICC for the paper's fixed iterations, the m
   s.preconditioner = P::gamg;
   CHECK(flow::resolved_preconditioner(s, 6) == P::gamg);
   // What the solver counts: a hexahedral box has at most 6 couplings per row (fewer at the
-  // boundary), a Kuhn-tetrahedral one 14 inside.
+  // boundary), a Kuhn-tetrahedral one 14 inside; 16^3 cells: 2 x 31 024 edges / 4 913 nodes = 12.6.
   for (const auto elements : {mesh::BoxElements::hexa, mesh::BoxElements::tetra}) {
-    const auto t = test::make_test_box(elements, 8, 0.0);
+    const auto t = test::make_test_box(elements, 16, 0.0);
     PressureSolverSettings a;
     a.options_prefix = std::string("auto_") + std::string(mesh::name(elements)) + "_";
     PressurePoisson solver(t.geom, {0}, a);
@@ -251,7 +251,7 @@ TEST_CASE("automatic preconditioner: ICC for the paper's fixed iterations, the m
       CHECK(solver.preconditioner() == P::boomeramg);
       CHECK(solver.describe() == "cg + hypre boomeramg");
     } else {
-      CHECK(solver.couplings_per_row() > 10);
+      CHECK(solver.couplings_per_row() == 2.0 * 31024 / 4913);  // exact: an integer ratio
       CHECK(solver.preconditioner() == P::gamg);
       CHECK(solver.describe() == "cg + gamg");
     }

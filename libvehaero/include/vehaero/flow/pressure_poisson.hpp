@@ -57,9 +57,9 @@ struct PressureSolverSettings {
 };
 
 /// `automatic` in the LES step (relative_tolerance mode) is the preconditioner measured fastest for
-/// the matrix's stencil: BoomerAMG for sparse stencils (hexahedral meshes: 6 couplings per row;
-/// mixed), GAMG for dense ones (tetrahedral meshes: about 14). The boundary between the two:
-inline constexpr Real kSparseStencilCouplings = 10;
+/// the matrix's stencil: BoomerAMG for sparse stencils (the hexahedral truck mesh: 5.8 couplings per
+/// row; the mixed one 10.9), GAMG for dense ones (the tetrahedral truck mesh: 13.4). The boundary:
+inline constexpr Real kSparseStencilCouplings = 12;
 /// The preconditioner `automatic` stands for, given the mode and the mean number of off-diagonal
 /// entries per matrix row; ICC(0) in fixed_iterations mode (the paper's ICCG).
 PressureSolverSettings::Preconditioner resolved_preconditioner(const PressureSolverSettings& settings,
