@@ -7,7 +7,9 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <limits>
 #include <numeric>
+#include <string>
 #include <utility>
 
 #include <fmt/format.h>
@@ -142,6 +144,114 @@ std::vector<int> partition_nodes(const DualGeometry& g, int nparts, const Partit
   for (Index i = 0; i < n; ++i)
     require(part[i] >= 0 && part[i] < nparts, "the partitioner put node {} in part {} of {}", i, part[i],
             nparts);
+  return part;
+}
+
+std::vector<int> partition_nodes_distributed(GlobalIndex num_global_nodes, GlobalIndex first_row,
+                                             const std::vector<GlobalIndex>& offsets,
+                                             const std::vector<GlobalIndex>& adjacency, int nparts,
+                                             const Communicator& comm, const PartitionOptions& options) {
+  // Checks on every rank, agreed on, so that no rank is left waiting in the partitioner.
+  std::string problem;
+  const Index n = offsets.empty() ? 0 : static_cast<Index>(offsets.size() - 1);
+  if (nparts < 1) problem = fmt::format("the number of parts must be at least 1, got {}", nparts);
+  if (problem.empty() && !known_method(options.method))
+    problem = fmt::format("unknown partitioning method '{}'", options.method);
+  if (problem.empty() && (options.imbalance < 0 || options.imbalance > 1))
+    problem = fmt::format("partition imbalance ratio {} is outside [0, 1]", options.imbalance);
+  if (problem.empty() &&
+      (options.node_work < 0 || options.edge_work < 0 || options.node_work + options.edge_work == 0))
+    problem =
+        fmt::format("partition work weights: node_work = {} and edge_work = {} must be >= 0 and not both 0",
+                    options.node_work, options.edge_work);
+  if (problem.empty() &&
+      (offsets.empty() || offsets[0] != 0 || offsets.back() != static_cast<GlobalIndex>(adjacency.size())))
+    problem = "distributed partition: the adjacency offsets do not match the adjacency list";
+  if (problem.empty() && (first_row < 0 || first_row + n > num_global_nodes))
+    problem = fmt::format("distributed partition: rows {}..{} are outside the {} nodes", first_row,
+                          first_row + n, num_global_nodes);
+  for (Index i = 0; i < n && problem.empty(); ++i)
+    for (GlobalIndex k = offsets[i]; k < offsets[i + 1]; ++k)
+      if (adjacency[k] < 0 || adjacency[k] >= num_global_nodes || adjacency[k] == first_row + i ||
+          std::numeric_limits<PetscInt>::max() < adjacency[k]) {
+        problem = fmt::format("distributed partition: row {} has the neighbour {} (nodes 0..{})",
+                              first_row + i, adjacency[k], num_global_nodes - 1);
+        break;
+      }
+  {
+    // The rows must tile [0, N) in rank order.
+    long long first = first_row, count = n, expected_first = 0, total = 0;
+    MPI_Exscan(&count, &expected_first, 1, MPI_LONG_LONG, MPI_SUM, comm.raw());
+    if (comm.rank() == 0) expected_first = 0;
+    MPI_Allreduce(&count, &total, 1, MPI_LONG_LONG, MPI_SUM, comm.raw());
+    if (problem.empty() && (first != expected_first || total != num_global_nodes))
+      problem = fmt::format(
+          "distributed partition: rank {} holds rows from {}, expected {} (of {} rows in all, {} given)",
+          comm.rank(), first, expected_first, num_global_nodes, total);
+  }
+  if (comm.any(!problem.empty()))
+    throw Error(problem.empty() ? std::string("distributed partition: another rank failed (see its message)")
+                                : problem);
+  if (nparts == 1) return std::vector<int>(static_cast<std::size_t>(n), 0);
+
+  // PETSc takes ownership of ia, ja and the weights.
+  PetscInt* ia = nullptr;
+  PetscInt* ja = nullptr;
+  check_petsc(PetscMalloc1(static_cast<std::size_t>(n) + 1, &ia), "PetscMalloc1");
+  check_petsc(PetscMalloc1(adjacency.size() + 1, &ja), "PetscMalloc1");
+  for (Index i = 0; i <= n; ++i) ia[i] = static_cast<PetscInt>(offsets[i]);
+  for (std::size_t k = 0; k < adjacency.size(); ++k) ja[k] = static_cast<PetscInt>(adjacency[k]);
+  Mat adj = nullptr;
+  PetscErrorCode code =
+      MatCreateMPIAdj(comm.raw(), n, static_cast<PetscInt>(num_global_nodes), ia, ja, nullptr, &adj);
+  if (code != 0) {
+    PetscFree(ia);
+    PetscFree(ja);
+    check_petsc(code, "MatCreateMPIAdj");
+  }
+  MatPartitioning mp = nullptr;
+  IS is = nullptr;
+  struct Guard {
+    Mat* adj;
+    MatPartitioning* mp;
+    IS* is;
+    ~Guard() {
+      ISDestroy(is);
+      MatPartitioningDestroy(mp);
+      MatDestroy(adj);
+    }
+  } guard{&adj, &mp, &is};
+  check_petsc(MatPartitioningCreate(comm.raw(), &mp), "MatPartitioningCreate");
+  check_petsc(MatPartitioningSetAdjacency(mp, adj), "MatPartitioningSetAdjacency");
+  check_petsc(MatPartitioningSetNParts(mp, nparts), "MatPartitioningSetNParts");
+  check_petsc(MatPartitioningSetType(mp, options.method.c_str()), "MatPartitioningSetType");
+  if (options.method == "ptscotch") {
+    PetscInt* vw = nullptr;
+    check_petsc(PetscMalloc1(static_cast<std::size_t>(n) + 1, &vw), "PetscMalloc1");
+    for (Index i = 0; i < n; ++i)
+      vw[i] = static_cast<PetscInt>(options.node_work + options.edge_work * (offsets[i + 1] - offsets[i]));
+    check_petsc(MatPartitioningSetVertexWeights(mp, vw), "MatPartitioningSetVertexWeights");
+    check_petsc(MatPartitioningPTScotchSetImbalance(mp, options.imbalance),
+                "MatPartitioningPTScotchSetImbalance");
+    check_petsc(MatPartitioningPTScotchSetStrategy(mp, MP_PTSCOTCH_QUALITY),
+                "MatPartitioningPTScotchSetStrategy");
+  }
+  // As in partition_nodes(): one thread and a reset seed on every rank make the result a function
+  // of the input and the rank count.
+  setenv("SCOTCH_PTHREAD_NUMBER", "1", 1);
+  SCOTCH_randomSeed(static_cast<SCOTCH_Num>(kScotchSeed));
+  SCOTCH_randomReset();
+  check_petsc(MatPartitioningApply(mp, &is), "MatPartitioningApply");
+  PetscInt size = 0;
+  check_petsc(ISGetLocalSize(is, &size), "ISGetLocalSize");
+  require(size == n, "the partitioner returned {} part numbers for {} rows", size, n);
+  const PetscInt* idx = nullptr;
+  check_petsc(ISGetIndices(is, &idx), "ISGetIndices");
+  std::vector<int> part(idx, idx + n);
+  check_petsc(ISRestoreIndices(is, &idx), "ISRestoreIndices");
+  for (Index i = 0; i < n; ++i)
+    require(part[i] >= 0 && part[i] < nparts, "the partitioner put node {} in part {} of {}", first_row + i,
+            part[i], nparts);
   return part;
 }
 

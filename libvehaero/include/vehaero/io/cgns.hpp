@@ -29,17 +29,21 @@
 // MPI: the CGNS library here is serial (and links the serial HDF5). Writing happens on ONE rank:
 // that rank holds the global mesh (every rank does, see mesh/distributed_mesh.hpp), the fields
 // are gathered to it with gather_node_field() (io/gather.hpp), and the writers are called there
-// only. Reading is independent per rank: any number of ranks may call read_cgns_mesh() on the same
-// file at once, once the writer has finished (a barrier between the write and the reads).
+// only. Reading is independent per rank: any number of ranks may call read_cgns_mesh() (or
+// read_cgns_mesh_part(), each its own part) on the same file at once, once the writer has finished
+// (a barrier between the write and the reads).
 //
 // Sizes: this CGNS build has 32-bit cgsize_t, so a zone holds < 2^31 nodes, elements and
 // connectivity entries (20 M tetrahedra in a MIXED section need 1e8).
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "vehaero/core/parallel.hpp"
 #include "vehaero/core/types.hpp"
+#include "vehaero/mesh/distributed_mesh.hpp"
 #include "vehaero/mesh/mesh.hpp"
 
 namespace vehaero::io {
@@ -67,6 +71,28 @@ struct CgnsReadOptions {
 /// type, node numbers out of range, BCs referring to no face) throw vehaero::Error with the file
 /// and the CGNS node path ("/base/zone/section") in the message.
 mesh::Mesh read_cgns_mesh(const std::string& path, const CgnsReadOptions& options = {});
+
+/// Reads this rank's part of one unstructured zone, for distribute_parts() (mesh/distributed_mesh.hpp),
+/// so that no rank reads or holds the whole mesh: of every section the contiguous range
+/// [start + n·rank/size, start + n·(rank+1)/size) of its n elements (cg_elements_partial_read /
+/// cg_poly_elements_partial_read, in chunks), and the coordinates of the node block
+/// mesh::node_block_begin() (cg_coord_read of that range). Every BC's point set is read on every
+/// rank (it is boundary-sized). The result is that of read_cgns_mesh() cut in pieces: the same
+/// global element, face and node numbers, node coordinates and patches (names and order), each
+/// element and face on exactly one rank. Limits: the file needs boundary-face (TRI_3 / QUAD_4)
+/// sections (a zone without them has its patches derived from the exterior faces of the
+/// elements, which only read_cgns_mesh() does); then this throws saying so. Collective over comm;
+/// errors of read_cgns_mesh() (a missing, damaged or truncated file, bad node numbers, ...) are
+/// thrown on every rank with the message of the lowest rank that found one.
+mesh::MeshPart read_cgns_mesh_part(const std::string& path, const Communicator& comm,
+                                   const CgnsReadOptions& options = {});
+
+/// The patch names read_cgns_mesh() gives the zone, read without its volume elements or
+/// coordinates (BCs and face sections only; MIXED sections in chunks), or nullopt when the zone
+/// has no boundary-face section (its patches then come from the elements, see read_cgns_mesh()).
+/// Errors as read_cgns_mesh(). One process.
+std::optional<std::vector<std::string>> read_cgns_patch_names(const std::string& path,
+                                                              const CgnsReadOptions& options = {});
 
 /// Writes the mesh alone (layout above), atomically.
 void write_cgns_mesh(const std::string& path, const mesh::Mesh& mesh);

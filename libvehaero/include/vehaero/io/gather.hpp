@@ -1,7 +1,8 @@
 #pragma once
 // Gathering node fields of a distributed mesh to one rank, for the serial writers (cgns.hpp).
-// The mesh needs no gathering: in the current design every rank holds the global mesh it was
-// distributed from (see mesh/distributed_mesh.hpp), so the root writes that one.
+// A DistributedMesh built from a global mesh every rank holds (distribute()) needs no gathering:
+// the root writes that one. One built without it (distribute_parts(), e.g. from a CGNS file read
+// in parts) is gathered with gather_mesh() when a writer needs the whole mesh.
 #include <vector>
 
 #include "vehaero/core/types.hpp"
@@ -16,5 +17,12 @@ namespace vehaero::io {
 /// every rank if the owned nodes do not cover the global nodes exactly once.
 std::vector<Real> gather_node_field(const mesh::DistributedMesh& dm, const Real* local_values,
                                     int components = 1, int root = 0);
+
+/// The global mesh assembled on `root` from the local meshes (global node, element and face
+/// numbers as in dm; each element and face taken from the lowest rank that owns one of its nodes),
+/// an empty Mesh elsewhere. The root then holds the whole mesh: for serial writers only (CGNS
+/// output), freed once written. Collective over dm.comm; throws vehaero::Error on every rank if the
+/// elements or faces of the ranks do not number 0..n-1 exactly once.
+mesh::Mesh gather_mesh(const mesh::DistributedMesh& dm, int root = 0);
 
 }  // namespace vehaero::io

@@ -10,11 +10,13 @@
 // Partitioning is serial: the whole graph is handed to the partitioner on PETSC_COMM_SELF, so a
 // partition into any number of parts (far more than the ranks at hand, e.g. 1024 parts studied
 // on a laptop) costs only memory for the graph, and every rank that calls it with the same input
-// gets the same answer.
+// gets the same answer. partition_nodes_distributed() partitions a graph no rank holds whole (the
+// distributed mesh path, distributed_mesh.hpp) into as many parts as ranks.
 #include <cstdio>
 #include <string>
 #include <vector>
 
+#include "vehaero/core/parallel.hpp"
 #include "vehaero/core/types.hpp"
 #include "vehaero/mesh/dual_geometry.hpp"
 
@@ -48,6 +50,20 @@ std::vector<int> node_work_weights(const DualGeometry& g, const PartitionOptions
 /// the number of MPI ranks; with nparts == 1 every node is in part 0. Throws vehaero::Error for
 /// nparts < 1, an unknown method or a PETSc failure.
 std::vector<int> partition_nodes(const DualGeometry& g, int nparts, const PartitionOptions& options = {});
+
+/// Parallel partition of a node graph distributed by rows: this rank holds rows [first_row,
+/// first_row + n) of the symmetric adjacency (n = offsets.size() - 1; the blocks ascend in rank
+/// order and cover [0, num_global_nodes)), row i's neighbours are adjacency[offsets[i] ...
+/// offsets[i + 1]) in global numbers, sorted, without i itself. Weights as node_work_weights()
+/// (node_work + edge_work · degree). PT-Scotch's distributed partitioner (through PETSc
+/// MatPartitioning on a parallel MATMPIADJ) computes the parts; returns the part of each local row.
+/// Collective. Deterministic for a given graph, distribution and rank count (fixed seed, one thread),
+/// but not the same partition as partition_nodes() of the same graph. Throws vehaero::Error (on
+/// every rank) for bad input or a PETSc failure.
+std::vector<int> partition_nodes_distributed(GlobalIndex num_global_nodes, GlobalIndex first_row,
+                                             const std::vector<GlobalIndex>& offsets,
+                                             const std::vector<GlobalIndex>& adjacency, int nparts,
+                                             const Communicator& comm, const PartitionOptions& options = {});
 
 /// The quality of a partition for the edge-based scheme. "Ghosts of part p" are the nodes of
 /// other parts joined to a node of p by an edge: the values p receives in one halo update.
