@@ -97,9 +97,11 @@ TEST_CASE("a diverging flow stops with the step, time, field and the node's coor
   CHECK(std::stod(m[2]) == static_cast<double>(failed_step));
   // The coordinates are those of a mesh node (printed with 6 significant digits).
   const Vec3 x(std::stod(m[4]), std::stod(m[5]), std::stod(m[6]));
+  // (On several ranks each holds its part of the mesh: the nearest over all ranks' nodes.)
   double nearest = 1e300;
-  for (const Vec3& node : d.global.points) nearest = std::min(nearest, (node - x).norm());
-  CHECK(nearest < 1e-5);
+  for (const Vec3& node : d.dm ? d.dm->mesh.points : d.global.points)
+    nearest = std::min(nearest, (node - x).norm());
+  CHECK(comm.min(nearest) < 1e-5);
   // Every rank throws the same message: compare lengths and a character sum across the ranks.
   double checksum = 0;
   for (const char ch : message) checksum += static_cast<unsigned char>(ch);

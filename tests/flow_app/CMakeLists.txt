@@ -145,6 +145,36 @@ if(TARGET vehaero-flow)
                    "-DEXPECT=578 nodes, 256 elements@@20 steps to t" -DOUTPUT_DIR=${work}/from_file
                    -DOUTPUT_FILES=history.csv -P ${script})
   set_tests_properties(flow_app_mesh_file PROPERTIES FIXTURES_REQUIRED flow_app_np1)
+  # The cavity of tiny_cavity.toml with its mesh from that file, 300 steps with every output, on 1
+  # rank (read whole and renumbered) and on 2 ranks (read in parts, partitioned in parallel and
+  # migrated: no rank holds the whole mesh; rank 0 gathers it for the fields file). The centrelines
+  # and probes agree to 1e-8 relative, the bound of flow_app_ranks_agree (pressure rtol 1e-12; the
+  # runs differ by the node order of floating-point sums and by the preconditioner).
+  set(file_case ${CMAKE_CURRENT_SOURCE_DIR}/mesh_file_parallel.toml)
+  set(file_outputs "fields.cgns|history.csv|probes.csv|centrelines.csv")
+  add_test(NAME flow_app_mesh_file_np1
+           COMMAND ${CMAKE_COMMAND} -DAPP=${app} "-DARGS=${work}/np1/mesh_file_parallel.toml|--output-dir|${work}/file_np1"
+                   -DCOPY_FILE=${file_case} -DCOPY_TO=${work}/np1 "-DEXPECT=578 nodes, 256 elements, 1 rank@@300 steps to t"
+                   -DOUTPUT_DIR=${work}/file_np1 "-DOUTPUT_FILES=${file_outputs}" -P ${script})
+  set_tests_properties(flow_app_mesh_file_np1 PROPERTIES FIXTURES_REQUIRED flow_app_np1 FIXTURES_SETUP flow_app_file_np1)
+  add_test(NAME flow_app_mesh_file_np2
+           COMMAND ${CMAKE_COMMAND} -DAPP=${app} "-DLAUNCHER=${mpirun}"
+                   "-DARGS=${work}/np1/mesh_file_parallel.toml|--output-dir|${work}/file_np2"
+                   -DCOPY_FILE=${file_case} -DCOPY_TO=${work}/np1
+                   "-DEXPECT=578 nodes, 256 elements, 2 ranks@@mesh read in parts@@300 steps to t"
+                   -DOUTPUT_DIR=${work}/file_np2 "-DOUTPUT_FILES=${file_outputs}" -P ${script})
+  set_tests_properties(flow_app_mesh_file_np2 PROPERTIES FIXTURES_REQUIRED "flow_app_np1;flow_app_file_np1"
+                                                         FIXTURES_SETUP flow_app_file_np2 PROCESSORS 2)
+  add_test(NAME flow_app_mesh_file_ranks_agree
+           COMMAND ${compare} ${work}/file_np1/centrelines.csv ${work}/file_np2/centrelines.csv 1e-8)
+  add_test(NAME flow_app_mesh_file_probes_agree
+           COMMAND ${compare} ${work}/file_np1/probes.csv ${work}/file_np2/probes.csv 1e-8)
+  set_tests_properties(flow_app_mesh_file_ranks_agree flow_app_mesh_file_probes_agree PROPERTIES
+                       FIXTURES_REQUIRED "flow_app_file_np1;flow_app_file_np2")
+  set_tests_properties(flow_app_mesh_file_np1 flow_app_mesh_file_np2 flow_app_mesh_file_ranks_agree
+                       flow_app_mesh_file_probes_agree PROPERTIES LABELS "flow;integration"
+                       ENVIRONMENT "${VEHAERO_MPI_ENV}")
+  set_tests_properties(flow_app_mesh_file_np2 PROPERTIES LABELS "flow;integration;mpi")
   set_tests_properties(flow_app_truck flow_app_mesh_file flow_app_tiny flow_app_tiny_np2 flow_app_ranks_agree flow_app_restart_first
                        flow_app_restart_second flow_app_restart_agrees flow_app_bad_key flow_app_bad_key_np2
                        flow_app_bad_value PROPERTIES LABELS "flow;integration" ENVIRONMENT "${VEHAERO_MPI_ENV}")

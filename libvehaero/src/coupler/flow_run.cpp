@@ -96,12 +96,39 @@ Real kinetic_energy(const flow::FlowState& st, const fv::Geometry& g, Real rho) 
 /// Probes at the nodes of the global mesh nearest to the given points (ties: lowest number).
 struct ProbeSet {
   std::vector<GlobalIndex> node;
+  std::vector<Vec3> point;   // the node's coordinates
   std::vector<Index> local;  // local owned node, or -1 if another rank owns it
 };
 
-ProbeSet locate_probes(const std::vector<flow::ProbeSpec>& probes, const flow::FlowDomain& d) {
+ProbeSet locate_probes(const std::vector<flow::ProbeSpec>& probes, const flow::FlowDomain& d,
+                       const Communicator& comm) {
   ProbeSet s;
   for (const auto& p : probes) {
+    if (d.dm) {
+      // Several ranks: the nearest owned node of each rank, then the nearest of those (ties:
+      // lowest global number, as the serial search), its coordinates from its owner.
+      const mesh::DistributedMesh& dm = *d.dm;
+      Real best_d = std::numeric_limits<Real>::infinity();
+      GlobalIndex best = std::numeric_limits<GlobalIndex>::max();
+      Index local = -1;
+      for (Index n = 0; n < dm.num_owned; ++n) {
+        const Real dist = (dm.mesh.points[static_cast<std::size_t>(n)] - p.point).squaredNorm();
+        const GlobalIndex g = dm.local_to_global[static_cast<std::size_t>(n)];
+        if (dist < best_d || (dist == best_d && g < best)) best_d = dist, best = g, local = n;
+      }
+      const Real nearest = comm.min(best_d);
+      long long candidate = best_d == nearest ? best : std::numeric_limits<long long>::max();
+      MPI_Allreduce(MPI_IN_PLACE, &candidate, 1, MPI_LONG_LONG, MPI_MIN, comm.raw());
+      if (best != candidate) local = -1;
+      std::vector<double> x(3, 0.0);
+      if (local >= 0)
+        for (int k = 0; k < 3; ++k) x[k] = dm.mesh.points[static_cast<std::size_t>(local)][k];
+      comm.sum_in_place(x);
+      s.node.push_back(candidate);
+      s.point.emplace_back(x[0], x[1], x[2]);
+      s.local.push_back(local);
+      continue;
+    }
     GlobalIndex best = 0;
     Real best_d = std::numeric_limits<Real>::infinity();
     for (std::size_t n = 0; n < d.global.points.size(); ++n) {
@@ -109,6 +136,7 @@ ProbeSet locate_probes(const std::vector<flow::ProbeSpec>& probes, const flow::F
       if (dist < best_d) best_d = dist, best = static_cast<GlobalIndex>(n);
     }
     s.node.push_back(best);
+    s.point.push_back(d.global.points[static_cast<std::size_t>(best)]);
     Index local = -1;
     if (d.folded) {  // the solver's node is the folded node of the nearest mesh node
       local = d.folded->node_map[static_cast<std::size_t>(best)];
@@ -293,6 +321,13 @@ std::function<Vec3(const Vec3&)> initial_velocity_field(const flow::FlowCase& c,
               "initial_field = \"channel\" takes its bulk velocity from a non-zero initial_velocity");
       Real lo = std::numeric_limits<Real>::infinity(), hi = -lo;
       for (const Vec3& x : d.global.points) lo = std::min(lo, x[1]), hi = std::max(hi, x[1]);
+      if (d.dm) {  // the owned nodes of every rank cover the mesh (d.global may be empty)
+        for (Index n = 0; n < d.dm->num_owned; ++n)
+          lo = std::min(lo, d.dm->mesh.points[static_cast<std::size_t>(n)][1]),
+          hi = std::max(hi, d.dm->mesh.points[static_cast<std::size_t>(n)][1]);
+        lo = d.dm->comm.min(lo);
+        hi = d.dm->comm.max(hi);
+      }
       const Real centre = 0.5 * (lo + hi), half = 0.5 * (hi - lo);
       return [=](const Vec3& x) {
         const Real eta = (x[1] - centre) / half;  // laminar profile 1.5 U_b (1 - eta^2)
@@ -329,10 +364,40 @@ void node_coordinates(const flow::FlowDomain& d, int axis, std::vector<Real>& al
     owned = all;
     return;
   }
+  if (d.dm) {
+    for (Index n = 0; n < d.geometry.num_owned; ++n)
+      owned.push_back(d.dm->mesh.points[static_cast<std::size_t>(n)][axis]);
+    // Every rank's owned coordinates (the planes need them all; their order does not matter).
+    const int size = d.dm->comm.size(), mine = static_cast<int>(owned.size());
+    std::vector<int> counts(size), displs(size, 0);
+    MPI_Allgather(&mine, 1, MPI_INT, counts.data(), 1, MPI_INT, d.dm->comm.raw());
+    for (int r = 1; r < size; ++r) displs[r] = displs[r - 1] + counts[r - 1];
+    all.resize(static_cast<std::size_t>(displs[size - 1] + counts[size - 1]));
+    MPI_Allgatherv(owned.data(), mine, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE,
+                   d.dm->comm.raw());
+    return;
+  }
   for (const Vec3& x : d.global.points) all.push_back(x[axis]);
-  for (Index n = 0; n < d.geometry.num_owned; ++n)
-    owned.push_back(
-        d.global.points[static_cast<std::size_t>(d.local_to_global[static_cast<std::size_t>(n)])][axis]);
+  owned = all;
+}
+
+/// The global mesh's node coordinates on rank 0 (a Mesh with points only; empty elsewhere), for
+/// the centrelines: the global mesh itself when the ranks hold it, else gathered. Collective.
+mesh::Mesh global_points(const flow::FlowDomain& d) {
+  if (!d.global.points.empty() || !d.dm) {
+    mesh::Mesh m;
+    if (d.dm == std::nullopt || d.dm->comm.is_root()) m.points = d.global.points;
+    return m;
+  }
+  std::vector<Real> xyz(3 * static_cast<std::size_t>(d.dm->num_owned));
+  for (Index n = 0; n < d.dm->num_owned; ++n)
+    for (int k = 0; k < 3; ++k)
+      xyz[3 * static_cast<std::size_t>(n) + k] = d.dm->mesh.points[static_cast<std::size_t>(n)][k];
+  const std::vector<Real> all = io::gather_node_field(*d.dm, xyz.data(), 3, 0);
+  mesh::Mesh m;
+  for (std::size_t g = 0; 3 * g < all.size(); ++g)
+    m.points.emplace_back(all[3 * g], all[3 * g + 1], all[3 * g + 2]);
+  return m;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -399,16 +464,18 @@ int run_flow_case(flow::FlowCase c, const FlowRunOptions& options, const Communi
   if (c.initial_field.kind == flow::InitialField::Kind::taylor_green) set_taylor_green_pressure(c, d, state);
   if (!restart.empty())
     flow::read_flow_checkpoint(flow::checkpoint_file_name(restart, comm), state, d.geometry, d.fingerprint);
-  const ProbeSet probes = locate_probes(c.probes, d);
+  const ProbeSet probes = locate_probes(c.probes, d, comm);
   const auto owned_nodes = comm.sum(static_cast<long long>(d.geometry.num_owned));
   if (root) {
     fmt::print(
         "vehaero-flow: {}: {} nodes, {} elements, {} rank{}, set-up {:.2f} s{}\n", c.path, owned_nodes,
-        d.global.num_elements(), comm.size(), comm.size() > 1 ? "s" : "", setup_timer.seconds(),
+        d.num_global_elements, comm.size(), comm.size() > 1 ? "s" : "", setup_timer.seconds(),
         restart.empty() ? "" : fmt::format(", restarted at step {} (t = {:.6g})", state.step, state.time));
     if (c.flow.les.model) fmt::print("  LES closure: {}\n", c.flow.les.model->describe());
+    if (d.dm && d.global.points.empty())
+      fmt::print("  mesh read in parts and distributed without the whole mesh on any rank\n");
     for (std::size_t k = 0; k < c.probes.size(); ++k) {
-      const Vec3& x = d.global.points[static_cast<std::size_t>(probes.node[k])];
+      const Vec3& x = probes.point[k];
       fmt::print("  probe {} at node {} ({:.6g}, {:.6g}, {:.6g})\n", c.probes[k].name, probes.node[k], x[0],
                  x[1], x[2]);
     }
@@ -433,6 +500,9 @@ int run_flow_case(flow::FlowCase c, const FlowRunOptions& options, const Communi
   std::optional<BodyForces> forces;
   if (!c.forces.file.empty()) forces.emplace(c, d);
   std::optional<io::CgnsSolutionWriter> fields;
+  // A mesh read in parts: rank 0 gathers it for the fields file, which writes it once at the start.
+  std::optional<mesh::Mesh> gathered_mesh;
+  if (!c.fields.empty() && d.dm && d.global.points.empty()) gathered_mesh.emplace(io::gather_mesh(*d.dm));
   if (root) {
     const std::vector<std::string> provenance = {
         fmt::format("vehaero-flow {} on {} rank(s)", c.path, comm.size())};
@@ -448,7 +518,7 @@ int run_flow_case(flow::FlowCase c, const FlowRunOptions& options, const Communi
       std::vector<std::string> notes = provenance;
       for (std::size_t k = 0; k < c.probes.size(); ++k) {
         for (const char* q : {"u", "v", "w", "p"}) cols.push_back(c.probes[k].name + "_" + q);
-        const Vec3& x = d.global.points[static_cast<std::size_t>(probes.node[k])];
+        const Vec3& x = probes.point[k];
         notes.push_back(
             fmt::format("probe {}: nearest node {} at ({:.9g}, {:.9g}, {:.9g}); u, v, w [m/s], p [Pa]",
                         c.probes[k].name, probes.node[k], x[0], x[1], x[2]));
@@ -464,7 +534,7 @@ int run_flow_case(flow::FlowCase c, const FlowRunOptions& options, const Communi
                    .string();
         fmt::print("  fields of this segment: {} (the earlier file is kept)\n", path);
       }
-      fields.emplace(path, d.global);
+      fields.emplace(path, gathered_mesh ? *gathered_mesh : d.global);
     }
     if (forces) {
       std::vector<std::string> notes = provenance;
@@ -472,6 +542,7 @@ int run_flow_case(flow::FlowCase c, const FlowRunOptions& options, const Communi
       open_csv(forces_csv, out_path(c, c.forces.file), BodyForces::columns(), notes);
     }
   }
+  gathered_mesh.reset();  // written: not kept for the run
   // [output.statistics]: volume averages every history_interval steps, plane-averaged profiles.
   const flow::StatisticsSpec& stats = c.statistics;
   std::optional<flow::FlowIntegrator> integrator;
@@ -667,7 +738,8 @@ int run_flow_case(flow::FlowCase c, const FlowRunOptions& options, const Communi
   // Final outputs: centrelines (rank 0 with the gathered field), checkpoint, closing the files.
   if (!c.centrelines.file.empty()) {
     const GlobalFields g = gather_fields(d, state);
-    if (root) write_centrelines(c, d.global, g, state);
+    const mesh::Mesh points = global_points(d);
+    if (root) write_centrelines(c, points, g, state);
   }
   if (!c.checkpoint.empty())
     flow::write_flow_checkpoint(out_path(c, flow::checkpoint_file_name(c.checkpoint, comm)), state,

@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <optional>
+#include <string>
 #include <utility>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -141,10 +144,23 @@ FlowCase read_flow_case(const std::string& path) {
   c.path = path;
   const fs::path case_dir = fs::path(path).parent_path();
   c.mesh = read_mesh(root.table("mesh"), case_dir);
-  // The patches of a mesh file are known only from the file: read it once, here, and keep it for the run.
+  // The patches of a mesh file are known only from the file. One process reads it whole, once,
+  // here, and keeps it for the run. Several ranks read the patch names from its BCs and face
+  // sections only (not the volume elements: no rank holds the whole mesh; the run reads it in
+  // parts), unless the file has no face sections: then its patches come from the elements, and it
+  // is read whole here.
+  int mpi_ready = 0, processes = 1;
+  MPI_Initialized(&mpi_ready);
+  if (mpi_ready) MPI_Comm_size(MPI_COMM_WORLD, &processes);
   if (c.mesh.kind == FlowMeshSpec::Kind::file) {
-    c.mesh.file_mesh = io::read_cgns_mesh(c.mesh.file);
-    c.mesh.patch_names = c.mesh.file_mesh->patch_names;
+    std::optional<std::vector<std::string>> names;
+    if (processes > 1) names = io::read_cgns_patch_names(c.mesh.file);
+    if (names) {
+      c.mesh.patch_names = std::move(*names);
+    } else {
+      c.mesh.file_mesh = io::read_cgns_mesh(c.mesh.file);
+      c.mesh.patch_names = c.mesh.file_mesh->patch_names;
+    }
   }
   const CaseTable flow_table = root.table("flow");
   c.mesh.periodic = read_periodic_pairs(flow_table, c.mesh.patch_names);
@@ -264,9 +280,43 @@ std::uint64_t node_fingerprint(const std::vector<Vec3>& points) {
   return h;
 }
 
+namespace {
+
+/// The parallel layout, solver geometry and numbering of d.dm (several ranks).
+void finish_distributed_domain(FlowDomain& d) {
+  d.exchange.emplace(*d.dm);
+  d.layout.emplace(make_parallel_layout(*d.dm, *d.exchange));
+  d.geometry = fv::make_geometry(d.dm->mesh.points, d.dm->geometry, d.dm->num_owned);
+  d.local_to_global = d.dm->local_to_global;
+  d.fingerprint = node_fingerprint(d.dm->mesh.points);
+}
+
+}  // namespace
+
 void build_flow_domain(FlowDomain& d, FlowMeshSpec& spec, const Communicator& comm) {
+  // Several ranks: d.global and d.dual stay empty (see flow_case.hpp). A mesh file is read in parts,
+  // partitioned in parallel and migrated; no rank holds the whole mesh. Its node numbering is the
+  // file's: a renumbering (numbering = "rcm") needs the whole mesh.
+  if (spec.kind == FlowMeshSpec::Kind::file && !spec.file_mesh && comm.size() > 1 && spec.periodic.empty()) {
+    mesh::MeshPart part = io::read_cgns_mesh_part(spec.file, comm);
+    require(part.patch_names == spec.patch_names, "the mesh's patches differ from those expected");
+    d.num_global_elements = part.num_global_elements;
+    d.dm.emplace(mesh::distribute_parts(std::move(part), comm));
+    finish_distributed_domain(d);
+    return;
+  }
   d.global = build_mesh(spec);
+  d.num_global_elements = d.global.num_elements();
   require(d.global.patch_names == spec.patch_names, "the mesh's patches differ from those expected");
+  if (comm.size() > 1 && spec.periodic.empty()) {
+    // A generator's mesh (built whole on every rank): each rank keeps its slice only and frees the
+    // global mesh before the partition and migration.
+    mesh::MeshPart part = mesh::slice_mesh(d.global, comm);
+    d.global = mesh::Mesh{};
+    d.dm.emplace(mesh::distribute_parts(std::move(part), comm));
+    finish_distributed_domain(d);
+    return;
+  }
   d.dual = mesh::build_dual_geometry(d.global);
   const auto& dual = d.dual;
   if (!spec.periodic.empty()) {
@@ -279,21 +329,12 @@ void build_flow_domain(FlowDomain& d, FlowMeshSpec& spec, const Communicator& co
     d.fingerprint = node_fingerprint(d.folded->points);
     return;
   }
-  if (comm.size() == 1) {
-    d.geometry = fv::make_geometry(d.global.points, dual);
-    d.local_to_global.resize(static_cast<std::size_t>(d.global.num_nodes()));
-    for (std::size_t n = 0; n < d.local_to_global.size(); ++n)
-      d.local_to_global[n] = static_cast<GlobalIndex>(n);
-    d.fingerprint = node_fingerprint(d.global.points);
-    return;
-  }
-  const auto part = mesh::partition_nodes(dual, comm.size());
-  d.dm.emplace(mesh::distribute(d.global, part, comm));
-  d.exchange.emplace(*d.dm);
-  d.layout.emplace(make_parallel_layout(*d.dm, *d.exchange));
-  d.geometry = fv::make_geometry(d.dm->mesh.points, d.dm->geometry, d.dm->num_owned);
-  d.local_to_global = d.dm->local_to_global;
-  d.fingerprint = node_fingerprint(d.dm->mesh.points);
+  // One rank (several returned above).
+  d.geometry = fv::make_geometry(d.global.points, dual);
+  d.local_to_global.resize(static_cast<std::size_t>(d.global.num_nodes()));
+  for (std::size_t n = 0; n < d.local_to_global.size(); ++n)
+    d.local_to_global[n] = static_cast<GlobalIndex>(n);
+  d.fingerprint = node_fingerprint(d.global.points);
 }
 
 }  // namespace vehaero::flow

@@ -83,8 +83,13 @@
 //   file = "checkpoint"            # written as <file>.<rank>of<ranks>
 //   interval = 0                   # every N steps (0 = only at the end)
 //
-// MPI: every rank builds (or reads) the global mesh, which is partitioned (PT-Scotch) and
-// distributed; fields are gathered to rank 0 for the CGNS and centreline files.
+// MPI: no rank keeps the whole mesh. A generator's mesh is built (and renumbered) on every rank,
+// which keeps its slice of it only (mesh::slice_mesh); a CGNS mesh file is read in parts
+// (io::read_cgns_mesh_part: each rank its range of every section). Either is partitioned in
+// parallel and migrated (mesh::distribute_parts). A file's node numbering is then the file's
+// (numbering = "rcm" needs the whole mesh: it applies to generators and to one rank). Fields are
+// gathered to rank 0 for the CGNS and centreline files: rank 0 gathers the mesh for the fields
+// file while it writes the mesh at the start, and the coordinates for the centrelines.
 
 #include <cstdint>
 #include <optional>
@@ -196,12 +201,14 @@ FlowCase read_flow_case(const std::string& path);
 
 /// The mesh of a case on this rank.
 struct FlowDomain {
-  mesh::Mesh global;                           ///< on every rank (see mesh/distributed_mesh.hpp)
+  /// The global mesh on one rank; empty on several ranks (dm holds this rank's part).
+  mesh::Mesh global;
+  GlobalIndex num_global_elements = 0;
   std::optional<mesh::DistributedMesh> dm;     ///< several ranks only
   std::optional<mesh::HaloExchange> exchange;  ///< several ranks only
   std::optional<ParallelLayout> layout;        ///< several ranks only
   fv::Geometry geometry;
-  mesh::DualGeometry dual;  ///< of the global mesh (one rank: the LES wall data)
+  mesh::DualGeometry dual;  ///< of the global mesh (one rank: the LES wall data); empty as `global`
   /// Periodic pairs: the folded dual (geometry is made of it; one rank); the nodes of the solver
   /// are the folded nodes, and node fields are expanded to the global mesh for output.
   std::optional<mesh::FoldedDualGeometry> folded;
@@ -210,7 +217,8 @@ struct FlowDomain {
 };
 
 /// Builds (or takes the read file's) global mesh of `spec`, renumbers it when asked, and on several
-/// ranks partitions (PT-Scotch) and distributes it. Collective over `comm`.
+/// ranks partitions (PT-Scotch) and distributes it; a mesh file on several ranks is read in parts
+/// and distributed without the global mesh (see above). Collective over `comm`.
 void build_flow_domain(FlowDomain& d, FlowMeshSpec& spec, const Communicator& comm);
 
 /// FNV-1a over the coordinates' bytes, in node order (the checkpoints' mesh fingerprint).
