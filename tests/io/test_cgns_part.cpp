@@ -8,7 +8,8 @@
 // geometry is compared exactly too (same local mesh, same arithmetic). Against the serial dual of
 // the global mesh, the owned nodes' volumes, edge area vectors and boundary area vectors differ
 // only by the order of the element sums: 1e-12 relative to the largest magnitude, a few hundred
-// rounding errors of the terms (a missing element contribution is of order 0.1).
+// rounding errors of the terms (a missing element contribution is of order 0.1). The mesh gathered
+// back to rank 0 (io::gather_mesh) is the whole-file mesh exactly.
 #include <catch2/catch_test_macros.hpp>
 #include <catch2/matchers/catch_matchers_string.hpp>
 
@@ -27,6 +28,7 @@
 #include "vehaero/core/error.hpp"
 #include "vehaero/core/parallel.hpp"
 #include "vehaero/io/cgns.hpp"
+#include "vehaero/io/gather.hpp"
 #include "vehaero/mesh/box.hpp"
 #include "vehaero/mesh/distributed_mesh.hpp"
 #include "vehaero/mesh/dual_geometry.hpp"
@@ -398,6 +400,20 @@ TEST_CASE("a CGNS file read in parts is the whole-file read, cut in pieces", "[i
     }
     const DistributedMesh dn = distribute_parts(io::read_cgns_mesh_part(path, comm), comm);
     check_against_old_path(dn, whole, comm);
+    // Gathered back on rank 0 (for the writers): the whole-file mesh exactly.
+    const Mesh gathered = io::gather_mesh(dn);
+    if (comm.is_root()) {
+      CHECK(gathered.points == whole.points);
+      CHECK(gathered.element_types == whole.element_types);
+      CHECK(gathered.element_offsets == whole.element_offsets);
+      CHECK(gathered.element_nodes == whole.element_nodes);
+      CHECK(gathered.face_offsets == whole.face_offsets);
+      CHECK(gathered.face_nodes == whole.face_nodes);
+      CHECK(gathered.face_patch == whole.face_patch);
+      CHECK(gathered.patch_names == whole.patch_names);
+    } else {
+      CHECK(gathered.num_nodes() == 0);
+    }
   }
   comm.barrier();
   if (comm.is_root()) fs::remove_all(dir);
