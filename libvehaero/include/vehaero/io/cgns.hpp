@@ -27,8 +27,9 @@
 // is never a partial one.
 //
 // MPI: the CGNS library here is serial (and links the serial HDF5). Writing happens on ONE rank:
-// that rank holds the global mesh (every rank does, see mesh/distributed_mesh.hpp), the fields
-// are gathered to it with gather_node_field() (io/gather.hpp), and the writers are called there
+// that rank holds the global mesh (the one distribute() cut from, or one gathered with
+// gather_mesh() from a mesh distributed without it), the fields are gathered to it with
+// gather_node_field() (io/gather.hpp), and the writers are called there
 // only. Reading is independent per rank: any number of ranks may call read_cgns_mesh() (or
 // read_cgns_mesh_part(), each its own part) on the same file at once, once the writer has finished
 // (a barrier between the write and the reads).
