@@ -472,8 +472,12 @@ int run_flow_case(flow::FlowCase c, const FlowRunOptions& options, const Communi
         d.num_global_elements, comm.size(), comm.size() > 1 ? "s" : "", setup_timer.seconds(),
         restart.empty() ? "" : fmt::format(", restarted at step {} (t = {:.6g})", state.step, state.time));
     if (c.flow.les.model) fmt::print("  LES closure: {}\n", c.flow.les.model->describe());
-    if (d.dm && d.global.points.empty())
-      fmt::print("  mesh read in parts and distributed without the whole mesh on any rank\n");
+    if (d.dm)
+      fmt::print("{}", d.read_in_parts
+                           ? "  mesh read in parts and distributed without the whole mesh on any rank "
+                             "(the file's node numbering kept)\n"
+                           : "  mesh built whole on every rank, then sliced and distributed: no rank "
+                             "keeps the whole mesh\n");
     for (std::size_t k = 0; k < c.probes.size(); ++k) {
       const Vec3& x = probes.point[k];
       fmt::print("  probe {} at node {} ({:.6g}, {:.6g}, {:.6g})\n", c.probes[k].name, probes.node[k], x[0],

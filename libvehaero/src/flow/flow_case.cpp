@@ -301,6 +301,7 @@ void build_flow_domain(FlowDomain& d, FlowMeshSpec& spec, const Communicator& co
     mesh::MeshPart part = io::read_cgns_mesh_part(spec.file, comm);
     require(part.patch_names == spec.patch_names, "the mesh's patches differ from those expected");
     d.num_global_elements = part.num_global_elements;
+    d.read_in_parts = true;
     d.dm.emplace(mesh::distribute_parts(std::move(part), comm));
     finish_distributed_domain(d);
     return;

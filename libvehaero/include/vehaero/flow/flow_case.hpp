@@ -204,7 +204,8 @@ struct FlowDomain {
   /// The global mesh on one rank; empty on several ranks (dm holds this rank's part).
   mesh::Mesh global;
   GlobalIndex num_global_elements = 0;
-  std::optional<mesh::DistributedMesh> dm;     ///< several ranks only
+  bool read_in_parts = false;               ///< a mesh file read with io::read_cgns_mesh_part (several ranks)
+  std::optional<mesh::DistributedMesh> dm;  ///< several ranks only
   std::optional<mesh::HaloExchange> exchange;  ///< several ranks only
   std::optional<ParallelLayout> layout;        ///< several ranks only
   fv::Geometry geometry;
