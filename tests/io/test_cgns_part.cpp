@@ -429,6 +429,9 @@ TEST_CASE("a generator's mesh sliced and distributed without the global mesh",
     check_part_equals_whole(p, whole, comm);
     const DistributedMesh dn = distribute_parts(std::move(p), comm);
     check_against_old_path(dn, whole, comm);
+    // Reproducible: the same parts give the same partition and numbering (Scotch seeded, one thread).
+    const DistributedMesh again = distribute_parts(slice_mesh(whole, comm), comm);
+    CHECK(again.local_to_global == dn.local_to_global);
     // The parallel partition balances the work weights 1 + degree (partition.hpp) to PT-Scotch's
     // 1 % target; 5 % allowed on these ~300-node graphs, where one node weighs up to ~0.5 %.
     long long weight = 0;
@@ -486,4 +489,29 @@ TEST_CASE("a damaged CGNS file read in parts fails clearly on every rank", "[io]
   CHECK_FALSE(io::read_cgns_patch_names(cells_only).has_value());
   comm.barrier();
   if (comm.is_root()) fs::remove_all(dir);
+}
+
+TEST_CASE("the distributed partitioner refuses a bad graph on every rank", "[partition][mpi][distributed]") {
+  const Communicator comm;
+  const int rank = comm.rank(), size = comm.size();
+  // A chain of 10 nodes by rows in blocks: row i joined to i - 1 and i + 1.
+  const GlobalIndex n = 10, first = node_block_begin(n, rank, size),
+                    end = node_block_begin(n, rank + 1, size);
+  std::vector<GlobalIndex> offsets{0}, adjacency;
+  for (GlobalIndex i = first; i < end; ++i) {
+    if (i > 0) adjacency.push_back(i - 1);
+    if (i + 1 < n) adjacency.push_back(i + 1);
+    offsets.push_back(static_cast<GlobalIndex>(adjacency.size()));
+  }
+  const std::vector<int> part = partition_nodes_distributed(n, first, offsets, adjacency, size, comm);
+  REQUIRE(static_cast<GlobalIndex>(part.size()) == end - first);
+  for (int p : part) CHECK((p >= 0 && p < size));
+  // A neighbour out of range on the last rank only: every rank throws.
+  std::vector<GlobalIndex> bad = adjacency;
+  if (rank == size - 1) bad.back() = n + 3;
+  CHECK_THAT(error_of([&] { partition_nodes_distributed(n, first, offsets, bad, size, comm); }),
+             ContainsSubstring(rank == size - 1 ? "has the neighbour" : "another rank failed"));
+  // Rows that do not tile the nodes.
+  CHECK_THROWS_AS(partition_nodes_distributed(n + 1, first, offsets, adjacency, size, comm), Error);
+  CHECK_THROWS_AS(partition_nodes_distributed(n, first, offsets, adjacency, 0, comm), Error);
 }
