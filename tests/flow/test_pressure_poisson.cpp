@@ -214,7 +214,9 @@ TEST_CASE("every preconditioner solves to the tolerance, and says what it runs",
   // The options prefix is per preconditioner so that the defaults one sets cannot reach another.
   settings.options_prefix = std::string("pc_") + flow::name(which) + "_";
   PressurePoisson solver(t.geom, boundary_nodes(t), settings);
-  const std::string expected = which == P::icc ? "cg + icc" : which == P::gamg ? "cg + gamg" : "cg + hypre boomeramg";
+  const std::string expected = which == P::icc    ? "cg + icc"
+                               : which == P::gamg ? "cg + gamg"
+                                                  : "cg + hypre boomeramg";
   CHECK(solver.describe() == expected);
   const auto rhs = volume_times(t, [](const Vec3& x) { return std::sin(kPi * x[0]) + x[1] * x[2]; });
   auto p = fv::make_scalar("p", t.geom.num_nodes);

@@ -86,7 +86,8 @@ FlowSettings read_flow_settings(const CaseTable& t, const std::vector<std::strin
     }
     {
       using P = PressureSolverSettings::Preconditioner;
-      const std::string pc = p->get_choice("preconditioner", {"automatic", "icc", "gamg", "boomeramg"}, "automatic");
+      const std::string pc =
+          p->get_choice("preconditioner", {"automatic", "icc", "gamg", "boomeramg"}, "automatic");
       s.pressure.preconditioner = pc == "icc"         ? P::icc
                                   : pc == "gamg"      ? P::gamg
                                   : pc == "boomeramg" ? P::boomeramg

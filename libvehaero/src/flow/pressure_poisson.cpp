@@ -83,10 +83,14 @@ PressureSolverSettings::Preconditioner resolved_preconditioner(const PressureSol
 const char* name(PressureSolverSettings::Preconditioner preconditioner) {
   using P = PressureSolverSettings::Preconditioner;
   switch (preconditioner) {
-    case P::automatic: return "automatic";
-    case P::icc: return "icc";
-    case P::gamg: return "gamg";
-    case P::boomeramg: return "boomeramg";
+    case P::automatic:
+      return "automatic";
+    case P::icc:
+      return "icc";
+    case P::gamg:
+      return "gamg";
+    case P::boomeramg:
+      return "boomeramg";
   }
   return "?";
 }
@@ -345,7 +349,8 @@ std::string PressurePoisson::describe() const {
     const std::string sub = "-" + impl_->settings.options_prefix + "sub_pc_type";
     char value[64] = {};
     PetscBool set = PETSC_FALSE;
-    check(PetscOptionsGetString(nullptr, nullptr, sub.c_str(), value, sizeof value, &set), "PetscOptionsGetString");
+    check(PetscOptionsGetString(nullptr, nullptr, sub.c_str(), value, sizeof value, &set),
+          "PetscOptionsGetString");
     text += std::string("/") + (set ? value : "ilu");
   }
   return text;
