@@ -73,7 +73,6 @@ def self_test():
 
     # Pure diffusion: AB2 is stable on the real axis down to z = -1, the worst mode (theta = pi)
     # has z = -4 D: D_max = 1/4.
-    d_lim = 0.25
     check("pure diffusion: stable at D = 0.2499", amplification(0, 0, 0.2499) <= 1 + 1e-12)
     check("pure diffusion: unstable at D = 0.2501", amplification(0, 0, 0.2501) > 1 + 1e-12)
     # Central convection alone: AB2 amplifies every imaginary z != 0 (|g|^2 = 1 + y^4/2 + ...).
@@ -84,11 +83,11 @@ def self_test():
         c = courant_limit(beta)
         check(f"beta = {beta:g}: C_max {c:.5f} within 2 % of 1.5 beta^(1/3) = {1.5 * beta ** (1 / 3):.5f}",
               abs(c / (1.5 * beta ** (1 / 3)) - 1) < 0.02)
-    # Full first-order upwind (beta = 1) with AB2: the limit of z = -C (i sin + 1 - cos) is C = 1/2.
+    # Full first-order upwind (beta = 1): z = -C (1 - exp(-i theta)) reaches -2 C at theta = pi and
+    # AB2's real-axis limit z = -1 gives C = 1/2.
     check("full upwind: C_max = 0.5", abs(courant_limit(1.0) - 0.5) < 1e-4)
     # Diffusion only helps convection's limit.
     check("diffusion raises the limit", courant_limit(0.05, 0.05) > courant_limit(0.05))
-    del d_lim
     return 1 if failures else 0
 
 
