@@ -75,6 +75,63 @@ TEST_CASE("graded axes follow a geometric progression", "[mesh][box]") {
   CHECK(u == std::vector<Real>{0.0, 0.5, 1.0, 1.5, 2.0});
 }
 
+TEST_CASE("clustered axes: tanh stretching at both ends, first cell as asked, symmetric", "[mesh][box]") {
+  // A channel's wall-normal axis: 48 cells over [-1, 1], first cell 1/180 (y+ = 1 at Re_tau 180).
+  const Index n = GENERATE(Index{3}, Index{7}, Index{48});
+  const Real first = GENERATE(1.0 / 180.0, 0.02);
+  CAPTURE(n, first);
+  const Real origin = -1.0, length = 2.0;
+  const std::vector<Real> y = clustered_axis(n, origin, length, first);
+  REQUIRE(y.size() == static_cast<std::size_t>(n) + 1);
+  CHECK(y.front() == origin);
+  CHECK(y.back() == origin + length);
+  // First and last cell as asked (the stretching is solved by bisection to round-off).
+  CHECK(std::abs((y[1] - y[0]) - first) < 1e-13);
+  CHECK(std::abs((y[n] - y[n - 1]) - first) < 1e-13);
+  // Symmetric: offsets from the two ends add up to the length (mirrored by construction, so the
+  // remainder is the round-off of origin + s).
+  for (Index i = 0; i <= n; ++i) CHECK(std::abs((y[i] - origin) + (y[n - i] - origin) - length) < 1e-15);
+  // Every node where the textbook form (L / 2) (1 + tanh(g (2i/n - 1)) / tanh g) puts it, with g
+  // found independently here (long double bisection on the textbook form's first cell).
+  using LD = long double;
+  const auto offset = [&](LD g, Index i) {
+    return LD(0.5) * (1 + std::tanh(g * (LD(2) * i / n - 1)) / std::tanh(g));
+  };
+  LD lo = 1e-6L, hi = 50.0L;
+  for (int it = 0; it < 200; ++it) {
+    const LD mid = (lo + hi) / 2;
+    (offset(mid, 1) * length > first ? lo : hi) = mid;
+  }
+  for (Index i = 0; i <= n; ++i)
+    CHECK(std::abs(y[i] - static_cast<Real>(origin + length * offset((lo + hi) / 2, i))) < 1e-13);
+  // Monotone, cells growing towards the centre.
+  for (Index i = 1; 2 * i < n; ++i) CHECK(y[i + 1] - y[i] > y[i] - y[i - 1]);
+
+  // Through the box generator, with its quality checks.
+  BoxSpec spec;
+  spec.cells = {2, n, 2};
+  spec.lengths = Vec3(1.0, length, 1.0);
+  spec.origin = Vec3(0.0, origin, 0.0);
+  spec.end_cell_size = {0.0, first, 0.0};
+  spec.elements = GENERATE(BoxElements::hexa, BoxElements::tetra);
+  const Mesh mesh = make_box(spec);
+  for (Index j = 0; j <= n; ++j) CHECK(mesh.points[static_cast<std::size_t>(3 * j)].y() == y[j]);
+  CHECK(assess_mesh(mesh, nullptr).ok());
+}
+
+TEST_CASE("clustered axes refuse what they cannot make", "[mesh][box]") {
+  CHECK_THROWS_WITH(clustered_axis(2, 0.0, 1.0, 0.1),
+                    ContainsSubstring("needs at least 3 cells along the axis, got 2"));
+  CHECK_THROWS_WITH(clustered_axis(4, 0.0, 1.0, 0.25),
+                    ContainsSubstring("end_cell_size must lie in (0, length / cells) = (0, 0.25), got 0.25"));
+  CHECK_THROWS_WITH(clustered_axis(4, 0.0, 1.0, 0.0), ContainsSubstring("end_cell_size must lie in"));
+  BoxSpec spec;
+  spec.grading = {1, 2, 1};
+  spec.end_cell_size = {0, 0.1, 0};
+  CHECK_THROWS_WITH(make_box(spec),
+                    ContainsSubstring("axis y has both a grading (2) and an end_cell_size (0.1)"));
+}
+
 TEST_CASE("bad box specs are refused with the reason", "[mesh][box]") {
   BoxSpec spec;
   spec.cells = {3, 0, 2};

@@ -101,11 +101,64 @@ std::vector<Real> graded_axis(Index n, Real origin, Real length, Real grading) {
   return x;
 }
 
+namespace {
+
+/// Offset of node i of a clustered axis of n cells over its length: (1 + tanh(g (2i/n - 1)) / tanh g) / 2,
+/// written as sinh(2 g i / n) / (2 sinh g cosh(g (1 - 2i/n))) (tanh a - tanh b = sinh(a - b) / (cosh a
+/// cosh b)), which has no cancellation near the ends, where the cells are small.
+Real clustered_offset(Real g, Index i, Index n) {
+  const Real t = static_cast<Real>(i) / static_cast<Real>(n);
+  return std::sinh(2.0 * g * t) / (2.0 * std::sinh(g) * std::cosh(g * (1.0 - 2.0 * t)));
+}
+
+}  // namespace
+
+std::vector<Real> clustered_axis(Index n, Real origin, Real length, Real end_cell) {
+  require(n >= 3, "box: end_cell_size needs at least 3 cells along the axis, got {}", n);
+  require(std::isfinite(length) && length > 0, "box: lengths must be positive, got {}", length);
+  const Real uniform = length / static_cast<Real>(n);
+  require(std::isfinite(end_cell) && end_cell > 0 && end_cell < uniform,
+          "box: end_cell_size must lie in (0, length / cells) = (0, {}), got {}", uniform, end_cell);
+  // The first cell's fraction of the length falls monotonically from 1/n (g -> 0) to 0 (g -> inf):
+  // bracket the g that gives end_cell / length, then bisect to round-off.
+  const Real target = end_cell / length;
+  Real lo = 0.0, hi = 1.0;
+  while (clustered_offset(hi, 1, n) > target) {
+    lo = hi;
+    hi *= 2.0;
+    require(hi < 700.0,
+            "box: end_cell_size {} is too small for {} cells of a length {} (tanh stretching overflows)",
+            end_cell, n, length);
+  }
+  for (int it = 0; it < 200 && hi - lo > 1e-15 * hi; ++it) {
+    const Real mid = 0.5 * (lo + hi);
+    (clustered_offset(mid, 1, n) > target ? lo : hi) = mid;
+  }
+  const Real g = 0.5 * (lo + hi);
+  std::vector<Real> x(static_cast<std::size_t>(n) + 1);
+  for (Index i = 0; 2 * i <= n; ++i) {
+    const Real s = length * clustered_offset(g, i, n);
+    x[i] = origin + s;
+    x[n - i] = origin + (length - s);
+  }
+  x[0] = origin;
+  x[n] = origin + length;
+  return x;
+}
+
 Mesh make_box(const BoxSpec& spec) {
   const Index nx = spec.cells[0], ny = spec.cells[1], nz = spec.cells[2];
   std::array<std::vector<Real>, 3> axis;
-  for (int d = 0; d < 3; ++d)
-    axis[d] = graded_axis(spec.cells[d], spec.origin[d], spec.lengths[d], spec.grading[d]);
+  for (int d = 0; d < 3; ++d) {
+    if (spec.end_cell_size[d] != 0.0) {
+      require(spec.grading[d] == 1.0,
+              "box: axis {} has both a grading ({}) and an end_cell_size ({}); give one", "xyz"[d],
+              spec.grading[d], spec.end_cell_size[d]);
+      axis[d] = clustered_axis(spec.cells[d], spec.origin[d], spec.lengths[d], spec.end_cell_size[d]);
+    } else {
+      axis[d] = graded_axis(spec.cells[d], spec.origin[d], spec.lengths[d], spec.grading[d]);
+    }
+  }
   require(spec.elements != BoxElements::mixed || nx >= 4,
           "box: the mixed layout needs at least 4 cells along x (hexa, prism, pyramid, tetra slabs), got {}",
           nx);

@@ -37,6 +37,10 @@ struct BoxSpec {
   /// Per axis, size of the last cell over size of the first (geometric progression); 1 = uniform.
   std::array<Real, 3> grading{1.0, 1.0, 1.0};
   BoxElements elements = BoxElements::hexa;
+  /// Per axis, > 0: the cells cluster at both ends of the axis, symmetrically (tanh stretching,
+  /// see clustered_axis), the first and the last cell of this size, for the two walls of a
+  /// channel; 0 = not clustered (grading applies). Excludes grading != 1 on the same axis.
+  std::array<Real, 3> end_cell_size{0.0, 0.0, 0.0};
 };
 
 /// The box mesh of `spec`. Lattice node (i, j, k) has index i + (nx + 1) (j + (ny + 1) k); the
@@ -47,6 +51,13 @@ Mesh make_box(const BoxSpec& spec);
 /// Node coordinates of a graded axis: n + 1 values from origin to origin + length, cell sizes in
 /// geometric progression with last / first = grading.
 std::vector<Real> graded_axis(Index n, Real origin, Real length, Real grading);
+
+/// Node coordinates of an axis clustered symmetrically at both ends: n + 1 values from origin to
+/// origin + length, s_i = (L / 2) (1 + tanh(g (2i / n - 1)) / tanh g), with the stretching g > 0
+/// solved (to round-off) so that the first and the last cell are `end_cell` long. Needs n >= 3
+/// and 0 < end_cell < length / n (a uniform axis has end_cell = length / n). The second half is
+/// the mirror image of the first, so the axis is symmetric to round-off.
+std::vector<Real> clustered_axis(Index n, Real origin, Real length, Real end_cell);
 
 /// Moves every node that is on no boundary face by a random vector with components uniform in
 /// [-fraction h, fraction h], h = the shortest edge at that node (computed before any node moves).
