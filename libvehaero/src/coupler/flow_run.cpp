@@ -291,12 +291,33 @@ std::function<Vec3(const Vec3&)> initial_velocity_field(const flow::FlowCase& c,
     case flow::InitialField::Kind::channel: {
       require(u0.norm() > 0, Location{c.path, 0, "run.initial_velocity"},
               "initial_field = \"channel\" takes its bulk velocity from a non-zero initial_velocity");
-      Real lo = std::numeric_limits<Real>::infinity(), hi = -lo;
-      for (const Vec3& x : d.global.points) lo = std::min(lo, x[1]), hi = std::max(hi, x[1]);
-      const Real centre = 0.5 * (lo + hi), half = 0.5 * (hi - lo);
+      Vec3 lo = Vec3::Constant(std::numeric_limits<Real>::infinity()), hi = -lo;
+      for (const Vec3& x : d.global.points) lo = lo.cwiseMin(x), hi = hi.cwiseMax(x);
+      const Real centre = 0.5 * (lo[1] + hi[1]), half = 0.5 * (hi[1] - lo[1]);
+      const bool power_law = c.initial_field.channel_power_law;
+      const Real ub = u0.norm();
+      // Divergence-free modes with f(eta) = (1 - eta^2)^2, which vanishes at the walls with its
+      // slope: streamwise vortices (v, w) = (-d phi/dz, d phi/dy), phi = A f sin(b z) cos(a x), and
+      // streaks (u, v) = (d chi/dy, -d chi/dx), chi = B f sin(a x) cos(b z); A b = B max|f'| / h =
+      // vortices U_b, so that the peaks of v (vortices) and of u (streaks) are vortices U_b. Laid out
+      // for a channel along x with walls normal to y (periodic in x and z).
+      const Real amp = c.initial_field.channel_vortices * ub;
+      const Real a = 2 * M_PI * c.initial_field.channel_modes[0] / (hi[0] - lo[0]);
+      const Real b = 2 * M_PI * c.initial_field.channel_modes[1] / (hi[2] - lo[2]);
+      const Real max_slope = 8 / (3 * std::sqrt(3.0));  // max |f'| at eta = 1 / sqrt(3)
+      const Real A = amp / b, B = amp * half / max_slope;
       return [=](const Vec3& x) {
-        const Real eta = (x[1] - centre) / half;  // laminar profile 1.5 U_b (1 - eta^2)
-        return perturbed(x, 1.5 * (1 - eta * eta) * u0);
+        const Real eta = (x[1] - centre) / half;
+        const Real mean = power_law ? (8.0 / 7.0) * std::pow(std::max<Real>(0, 1 - std::abs(eta)), 1.0 / 7.0)
+                                    : 1.5 * (1 - eta * eta);
+        Vec3 u = mean * u0;
+        if (amp != 0) {
+          const Real g = 1 - eta * eta, f = g * g, df = -4 * eta * g / half;  // f and df/dy
+          const Real sx = std::sin(a * (x[0] - lo[0])), cx = std::cos(a * (x[0] - lo[0]));
+          const Real sz = std::sin(b * (x[2] - lo[2])), cz = std::cos(b * (x[2] - lo[2]));
+          u += Vec3(B * df * sx * cz, -A * f * b * cz * cx - B * f * a * cx * cz, A * df * sz * cx);
+        }
+        return perturbed(x, u);
       };
     }
     case flow::InitialField::Kind::uniform:

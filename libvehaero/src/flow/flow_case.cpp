@@ -57,6 +57,24 @@ FlowMeshSpec read_mesh(const CaseTable& m, const fs::path& case_dir) {
       const auto g = m.get_reals("grading", 3, Range::positive());
       for (int d = 0; d < 3; ++d) s.box.grading[d] = g[d];
     }
+    if (m.has("end_cell_size")) {
+      // Per axis: 0 = not clustered; > 0 = tanh clustering at both ends with cells this long there.
+      const auto e = m.get_reals("end_cell_size", 3, Range::non_negative());
+      for (int d = 0; d < 3; ++d) {
+        s.box.end_cell_size[d] = e[d];
+        if (e[d] == 0) continue;
+        if (s.box.grading[d] != 1.0)
+          m.fail("end_cell_size", fmt::format("axis {} also has a grading ({}); give one of the two",
+                                              "xyz"[d], s.box.grading[d]));
+        if (s.box.cells[d] < 3)
+          m.fail("end_cell_size", fmt::format("axis {} needs at least 3 cells", "xyz"[d]));
+        const Real uniform = s.box.lengths[d] / s.box.cells[d];
+        if (!(e[d] < uniform))
+          m.fail("end_cell_size",
+                 fmt::format("axis {}: {} is not below the uniform cell size {} (lengths / cells)", "xyz"[d],
+                             e[d], uniform));
+      }
+    }
     std::vector<std::string> choices;
     for (auto k : mesh::kAllBoxElements) choices.emplace_back(mesh::name(k));
     const std::string e = m.get_choice("elements", choices, "hexa");
@@ -201,6 +219,19 @@ FlowCase read_flow_case(const std::string& path) {
     run.fail("taylor_green", "[run.taylor_green] is for initial_field = \"taylor_green\"");
   }
   if (initial == "channel") c.initial_field.kind = InitialField::Kind::channel;
+  if (const auto ch = run.optional_table("channel")) {
+    if (initial != "channel") ch->fail("profile", "[run.channel] is for initial_field = \"channel\"");
+    c.initial_field.channel_power_law =
+        ch->get_choice("profile", {"laminar", "power_law"}, "laminar") == "power_law";
+    c.initial_field.channel_vortices = ch->get_real("vortices", 0.0, Range::closed(0, 1));
+    if (ch->has("modes")) {
+      const auto m = ch->get_reals("modes", 2, Range::closed(1, 1000));
+      for (int k = 0; k < 2; ++k) {
+        if (m[k] != std::floor(m[k])) ch->fail("modes", "the numbers of periods must be integers");
+        c.initial_field.channel_modes[k] = static_cast<int>(m[k]);
+      }
+    }
+  }
   c.initial_velocity = run.get_vec3("initial_velocity", c.initial_velocity);
   c.initial_perturbation = run.get_real("initial_perturbation", 0.0, Range::closed(0, 1));
   c.steady_tolerance = run.get_real("steady_tolerance", 0.0, Range::non_negative());

@@ -34,6 +34,13 @@
 //                                  #   |initial_velocity| along initial_velocity, plus
 //                                  #   initial_perturbation (below) times that speed
 //   taylor_green = { velocity = 1.0, length = 1.0 }   # V0 [m/s], L [m] of "taylor_green"
+//   [run.channel]                  # options of "channel" (walls at the mesh's extremes along y,
+//   profile = "laminar"            #   eta = y / h from the centre): "laminar" 1.5 U_b (1 - eta^2),
+//                                  #   or "power_law" (8/7) U_b (1 - |eta|)^(1/7) (a turbulent-like
+//                                  #   mean with the same bulk velocity, so transition is quicker)
+//   vortices = 0.0                 # plus divergence-free streamwise vortices and streaks that vanish
+//                                  #   at the walls, peak |u'|, |v'| = vortices U_b (see flow_run)
+//   modes = [2, 3]                 # their wavenumbers: this many periods along x and along z
 //   initial_velocity = [0, 0, 0]   # uniform initial field
 //   initial_perturbation = 0.0     # plus a random field of this amplitude times |initial_velocity|
 //                                  #   (each component uniform in [-a, a], fixed seed; it breaks the
@@ -86,6 +93,7 @@
 // MPI: every rank builds (or reads) the global mesh, which is partitioned (PT-Scotch) and
 // distributed; fields are gathered to rank 0 for the CGNS and centreline files.
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -158,8 +166,11 @@ struct StatisticsSpec {
 struct InitialField {
   enum class Kind { uniform, taylor_green, channel };
   Kind kind = Kind::uniform;
-  Real taylor_green_velocity = 1;  ///< V0
-  Real taylor_green_length = 1;    ///< L
+  Real taylor_green_velocity = 1;          ///< V0
+  Real taylor_green_length = 1;            ///< L
+  bool channel_power_law = false;          ///< [run.channel] profile = "power_law" (else laminar)
+  Real channel_vortices = 0;               ///< [run.channel] vortices: amplitude over U_b
+  std::array<int, 2> channel_modes{2, 3};  ///< [run.channel] modes: periods along x and z
 };
 
 struct FlowCase {
