@@ -27,6 +27,11 @@ Re_tau = u_tau h / nu (from the force). Profiles in wall units use u_tau from th
   DNS's bulk velocity and nu = 1 / Re_tau_DNS), and u+ at the first
   nodes off the wall against the log law u+ = ln(y+) / 0.41 + 5.2 and the DNS (y+ of the DNS
   profile from the DNS u_tau).
+With energy.csv beside profiles.csv (the [output.statistics] energy file) and no-slip walls, also the mean
+kinetic-energy budget of the averaging window: the force's work a U_b, the resolved molecular and
+subgrid dissipation (least-squares gradients), and the rest: the scheme's own dissipation plus the
+error of those gradients at the steep wall profile (the rest is 11 % of the input with and without
+the upwind share on the Re_tau 180 mesh, so there it is mostly the gradients' error).
 Exits 1 when a profile has NaN/Inf.
 """
 import argparse
@@ -93,6 +98,36 @@ def fold(p, h):
     return out
 
 
+def energy_budget(profiles_path, prof):
+    """Mean kinetic-energy budget of the averaging window from energy.csv beside profiles.csv:
+    the driving force's work a U_b per unit mass (a . <u>), dE/dt, the resolved molecular dissipation
+    2 nu <S:S> and the subgrid one 2 <nu_SGS S:S> (least-squares gradients); what they leave is the
+    scheme's own dissipation (its upwind share) and the gradients' error."""
+    path = os.path.join(os.path.dirname(profiles_path), "energy.csv")
+    if not os.path.exists(path):
+        return None
+    start = None
+    with open(profiles_path) as f:
+        for line in f:
+            if line.startswith("#") and "samples (every" in line:
+                start = float(line.split("from t = ")[1].split()[0])
+    with open(path) as f:
+        lines = [line for line in f if line.strip() and not line.startswith("#")]
+    header = lines[0].strip().split(",")
+    e = np.array([[float(v) for v in line.split(",")] for line in lines[1:]])
+    col = {n: k for k, n in enumerate(header)}
+    w = e[:, col["time"]] >= (start if start is not None else 0.0)
+    if w.sum() < 3:
+        return None
+    e = e[w]
+    t = e[:, col["time"]]
+    T = t[-1] - t[0]
+    mean = lambda name: np.trapz(e[:, col[name]], t) / T
+    P = np.trapz(e[:, col["body_acceleration_x"]] * e[:, col["mean_u"]], t) / T
+    dEdt = (e[-1, col["kinetic_energy"]] - e[0, col["kinetic_energy"]]) / T
+    return P, dEdt, mean("dissipation"), mean("subgrid_dissipation")
+
+
 def wall_gradient(y, u):
     # parabola u = a y + b y^2 through (0, 0), (y1, u1), (y2, u2): du/dy(0) = a
     y1, y2, u1, u2 = y[1], y[2], u[1], u[2]
@@ -151,6 +186,15 @@ def main():
         print(f"  mean force {accel:.6g} m/s^2 -> u_tau = {ut:.4f} ({100 * (ut / ref_utau - 1):+.1f} % of the "
               f"DNS's {ref_utau:.4f}), Re_tau = {ut * h / nu:.1f}; bulk velocity U_b+ = "
               f"{np.trapz(f['u'], f['y']) / f['y'][-1] / ut:.3f}")
+        # (not for wall-modelled walls: their nodes slip, and the modelled stress's work on them is
+        # a sink the budget does not list)
+        budget = energy_budget(path, prof) if a.reference == "mkm180" else None
+        if budget:
+            P, dEdt, eps, sgs = budget
+            rest = P - dEdt - eps - sgs
+            print(f"  energy over the window (per unit mass, m^2/s^3): input a U_b = {P:.4g}, dE/dt = {dEdt:.3g}, "
+                  f"2 nu <S:S> = {eps:.4g} ({100 * eps / P:.0f} %), 2 <nu_SGS S:S> = {sgs:.4g} ({100 * sgs / P:.0f} %), "
+                  f"rest (the scheme's dissipation and the gradients' error) = {rest:.4g} ({100 * rest / P:.0f} %)")
         if a.reference == "mkm180":
             print(f"  u_tau from the wall gradient nu du/dy = {ut_wall:.4f} (first node at y+ = {yp[1]:.2f})")
             eta = f["y"] / h
@@ -190,7 +234,8 @@ def main():
         fig, axes = plt.subplots(1, ncol, figsize=(6 * ncol, 4.5), squeeze=False)
         ax = axes[0][0]
         yr = ref["eta"] * ref_re
-        ax.semilogx(yr[1:], ref["u"][1:], "k-", lw=2, label="DNS")
+        pos = yr > 0
+        ax.semilogx(yr[pos], ref["u"][pos], "k-" if ncol == 2 else "ks-", lw=2, ms=4, label="DNS")
         ys = np.logspace(0, math.log10(ref_re), 50)
         ax.semilogx(ys, np.log(ys) / KAPPA + B, "k:", lw=1, label="log law (0.41, 5.2)")
         for label, f, ut, yp, up in runs:

@@ -299,7 +299,8 @@ std::function<Vec3(const Vec3&)> initial_velocity_field(const flow::FlowCase& c,
       // Divergence-free modes with f(eta) = (1 - eta^2)^2, which vanishes at the walls with its
       // slope: streamwise vortices (v, w) = (-d phi/dz, d phi/dy), phi = A f sin(b z) cos(a x), and
       // streaks (u, v) = (d chi/dy, -d chi/dx), chi = B f sin(a x) cos(b z); A b = B max|f'| / h =
-      // vortices U_b, so that the peaks of v (vortices) and of u (streaks) are vortices U_b. Laid out
+      // vortices U_b: the vortices' v and the streaks' u peak at vortices U_b (the streaks' own v adds
+      // a h / max|f'| times that). Laid out
       // for a channel along x with walls normal to y (periodic in x and z).
       const Real amp = c.initial_field.channel_vortices * ub;
       const Real a = 2 * M_PI * c.initial_field.channel_modes[0] / (hi[0] - lo[0]);

@@ -12,6 +12,8 @@
 //
 //   [mesh]
 //   generator = "box"              # BoxSpec keys: cells = [nx, ny, nz], lengths, origin, grading,
+//                                  #   end_cell_size (per axis, 0 = off: tanh clustering at both
+//                                  #   ends, first and last cell this long; a channel's walls),
 //                                  #   elements = "hexa" | "tetra" | "prism" | "pyramid" | "mixed"
 //   # generator = "truck_in_duct"  # keys of mesh::read_truck_in_duct_options (size, elements, ...)
 //   # generator = "square_cylinder"  # keys of mesh::read_square_cylinder_options (width, span, ...)
@@ -39,7 +41,8 @@
 //                                  #   or "power_law" (8/7) U_b (1 - |eta|)^(1/7) (a turbulent-like
 //                                  #   mean with the same bulk velocity, so transition is quicker)
 //   vortices = 0.0                 # plus divergence-free streamwise vortices and streaks that vanish
-//                                  #   at the walls, peak |u'|, |v'| = vortices U_b (see flow_run)
+//                                  #   at the walls; the streaks' u' and the vortices' v' peak at
+//                                  #   vortices U_b (coupler/flow_run.cpp)
 //   modes = [2, 3]                 # their wavenumbers: this many periods along x and along z
 //   initial_velocity = [0, 0, 0]   # uniform initial field
 //   initial_perturbation = 0.0     # plus a random field of this amplitude times |initial_velocity|
