@@ -121,6 +121,28 @@ TEST_CASE("wall-modelled channel, Re_tau 1995, 12^3 to t = 3: the force balances
   CHECK(std::abs(ut_force - 1.0) < 0.1);
 }
 
+TEST_CASE("laminar channel on the clustered mesh: the wall stress on tetrahedra is the hexahedra's",
+          "[les_benchmarks][channel]") {
+  // The viscous wall flux on cells 70 times longer than high at the wall, hexahedra against six Kuhn
+  // tetrahedra per cell (whose edges from the wall cross the first cell diagonally): the force that
+  // holds U_b = 1 over t in [0.5, 1] from the parabola. Measured 0.0605533 (hexa) and 0.0606198
+  // (tetra): 0.11 % apart, bound 0.5 %; both 1 % above 3 nu U_b / h^2 = 0.06 (the node-sampled
+  // parabola's discrete bulk and the adjustment of the first steps), bound 2 %.
+  flow::FlowCase hexa = run_case("channel_laminar_clustered.toml", "channel_laminar_clustered_hexa");
+  flow::FlowCase tetra = flow::read_flow_case(
+      (test::source_dir() / "tests/les_benchmarks/channel_laminar_clustered.toml").string());
+  tetra.mesh.box.elements = mesh::BoxElements::tetra;
+  tetra.output_dir = test::scratch_dir("channel_laminar_clustered_tetra").string();
+  REQUIRE(coupler::run_flow_case(tetra, {}, Communicator::self()) == 0);
+  const Real a_hexa = window_acceleration((std::filesystem::path(hexa.output_dir) / "profiles.csv").string());
+  const Real a_tetra =
+      window_acceleration((std::filesystem::path(tetra.output_dir) / "profiles.csv").string());
+  INFO("force: hexa " << a_hexa << ", tetra " << a_tetra);
+  CHECK(std::abs(a_tetra / a_hexa - 1) < 5e-3);
+  CHECK(std::abs(a_hexa / 0.06 - 1) < 0.02);
+  CHECK(std::abs(a_tetra / 0.06 - 1) < 0.02);
+}
+
 TEST_CASE("channel case keys: bad end_cell_size and [run.channel] are refused naming the key",
           "[les_benchmarks][channel]") {
   std::ifstream in((test::source_dir() / "tests/les_benchmarks/channel_resolved_reduced.toml").string());
