@@ -256,7 +256,7 @@ def main():
                 ax.plot(yp, -f["uv"] / ut ** 2, c + ":")
             ax.set_xlabel("y+")
             ax.set_ylabel("rms+ (u -, v --, w -.), -uv+ (:)")
-            ax.set_xlim(0, ref_re)
+            ax.set_xlim(0, max([ref_re] + [r[3][-1] for r in runs]))
             ax.legend(fontsize=7)
             ax.grid(True, alpha=0.3)
         fig.tight_layout()
