@@ -12,6 +12,8 @@
 //
 //   [mesh]
 //   generator = "box"              # BoxSpec keys: cells = [nx, ny, nz], lengths, origin, grading,
+//                                  #   end_cell_size (per axis, 0 = off: tanh clustering at both
+//                                  #   ends, first and last cell this long; a channel's walls),
 //                                  #   elements = "hexa" | "tetra" | "prism" | "pyramid" | "mixed"
 //   # generator = "truck_in_duct"  # keys of mesh::read_truck_in_duct_options (size, elements, ...)
 //   # generator = "square_cylinder"  # keys of mesh::read_square_cylinder_options (width, span, ...)
@@ -34,6 +36,14 @@
 //                                  #   |initial_velocity| along initial_velocity, plus
 //                                  #   initial_perturbation (below) times that speed
 //   taylor_green = { velocity = 1.0, length = 1.0 }   # V0 [m/s], L [m] of "taylor_green"
+//   [run.channel]                  # options of "channel" (walls at the mesh's extremes along y,
+//   profile = "laminar"            #   eta = y / h from the centre): "laminar" 1.5 U_b (1 - eta^2),
+//                                  #   or "power_law" (8/7) U_b (1 - |eta|)^(1/7) (a turbulent-like
+//                                  #   mean with the same bulk velocity, so transition is quicker)
+//   vortices = 0.0                 # plus divergence-free streamwise vortices and streaks that vanish
+//                                  #   at the walls; the streaks' u' and the vortices' v' peak at
+//                                  #   vortices U_b (coupler/flow_run.cpp)
+//   modes = [2, 3]                 # their wavenumbers: this many periods along x and along z
 //   initial_velocity = [0, 0, 0]   # uniform initial field
 //   initial_perturbation = 0.0     # plus a random field of this amplitude times |initial_velocity|
 //                                  #   (each component uniform in [-a, a], fixed seed; it breaks the
@@ -91,6 +101,7 @@
 // gathered to rank 0 for the CGNS and centreline files: rank 0 gathers the mesh for the fields
 // file while it writes the mesh at the start, and the coordinates for the centrelines.
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -163,8 +174,11 @@ struct StatisticsSpec {
 struct InitialField {
   enum class Kind { uniform, taylor_green, channel };
   Kind kind = Kind::uniform;
-  Real taylor_green_velocity = 1;  ///< V0
-  Real taylor_green_length = 1;    ///< L
+  Real taylor_green_velocity = 1;          ///< V0
+  Real taylor_green_length = 1;            ///< L
+  bool channel_power_law = false;          ///< [run.channel] profile = "power_law" (else laminar)
+  Real channel_vortices = 0;               ///< [run.channel] vortices: amplitude over U_b
+  std::array<int, 2> channel_modes{2, 3};  ///< [run.channel] modes: periods along x and z
 };
 
 struct FlowCase {
