@@ -36,6 +36,7 @@
 #include "vehaero/mesh/dual_geometry.hpp"
 #include "vehaero/mesh/partition.hpp"
 #include "vehaero/mesh/quality.hpp"
+#include "vehaero/mesh/renumber.hpp"
 #include "vehaero/mesh/truck_in_duct.hpp"
 #include "vehaero/mesh/truck_mesh_summary.hpp"
 #include "vehaero/motion/mesh_deformation.hpp"
@@ -53,6 +54,10 @@ struct Settings {
   Index target_nodes = 0;
   std::string output;         // empty: do not write
   std::string openfoam_case;  // --openfoam: also write constant/polyMesh there (empty: do not)
+  // --numbering: reverse Cuthill-McKee before anything is computed or written. A file read in parts
+  // on several ranks keeps its own numbering (no rank holds the graph a renumbering needs), so the
+  // file carries the cache-friendly order (docs/performance.md: 13 % of a step on one rank).
+  bool renumber = true;
   std::vector<int> partitions;
   mesh::PartitionOptions partition;
   motion::MotionOptions motion;
@@ -112,6 +117,13 @@ void run(const Settings& s) {
   {
     auto scope = phase("generate");
     t.emplace(mesh::make_truck_in_duct(s.mesh));
+  }
+  if (s.renumber) {
+    auto scope = phase("renumber");
+    const Index before = mesh::node_bandwidth(t->mesh);
+    mesh::renumber_nodes(t->mesh, mesh::reverse_cuthill_mckee(t->mesh));
+    fmt::print("  nodes renumbered by reverse Cuthill-McKee: node bandwidth {} -> {}\n", before,
+               mesh::node_bandwidth(t->mesh));
   }
   const mesh::Mesh& m = t->mesh;
   mesh::DualGeometry g;
@@ -230,6 +242,11 @@ int main(int argc, char** argv) {
                  "refuse meshes with more nodes (memory: about 2 kB per node with the dual and partitions)")
       ->check(CLI::Range(1LL, 2000000000LL))
       ->capture_default_str();
+  std::string numbering = "rcm";
+  app.add_option("--numbering", numbering,
+                 "rcm (reverse Cuthill-McKee, the default: the order the solver runs fastest in) or "
+                 "as_given (the generator's block-wise order)")
+      ->check(CLI::IsMember({"rcm", "as_given"}));
   app.add_option("-o,--output", output, "write the mesh to this CGNS file (atomically)");
   app.add_option("--openfoam", openfoam_case,
                  "also write the mesh as an OpenFOAM polyMesh into CASE_DIR/constant/polyMesh");
@@ -272,6 +289,7 @@ int main(int argc, char** argv) {
         }
         if (!output.empty()) s.output = output;
         if (!openfoam_case.empty()) s.openfoam_case = openfoam_case;
+        s.renumber = numbering == "rcm";
         if (!partitions.empty()) s.partitions = partitions;
         if (!partition_method.empty()) s.partition.method = partition_method;
         if (yaw) {
