@@ -63,12 +63,20 @@ if ! command -v pimpleFoam > /dev/null; then
 else
   export WM_PROJECT_DIR=${WM_PROJECT_DIR:-/usr/share/openfoam}
   of=$work/openfoam
+  # OpenFOAM grows its time step by at most 20 % per step: started from a small one, it would spend
+  # its first ~20 steps far below its Courant limit. Start it where the limit is, from vehaero-flow's
+  # first step (Courant 0.5 on the same uniform inflow), scaled to --openfoam-courant.
+  of_dt0=$(python3 -c "
+import csv, sys
+rows = [l for l in open('$work/vehaero/history.csv') if not l.startswith('#')]
+first = next(csv.DictReader(rows))
+print(float(first['dt']) * float('$of_courant') / float(first['courant']))")
   header() { printf 'FoamFile { version 2.0; format ascii; class %s; object %s; }\n' "$1" "$2"; }
   {
     header dictionary controlDict
     cat <<EOF
 application pimpleFoam; startFrom startTime; startTime 0; stopAt endTime; endTime $sim_time;
-deltaT 1e-4; adjustTimeStep yes; maxCo $of_courant; maxDeltaT 1;
+deltaT $of_dt0; adjustTimeStep yes; maxCo $of_courant; maxDeltaT 1;
 writeControl runTime; writeInterval 1e6; purgeWrite 0; writeFormat ascii; writePrecision 8;
 runTimeModifiable false;
 EOF
