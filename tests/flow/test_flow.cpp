@@ -539,6 +539,7 @@ TEST_CASE("phase timers of a step add up to its wall time", "[flow][timers]") {
   CHECK(solver.assembly_seconds() > 0);
   auto state = solver.make_state([](const Vec3&) { return Vec3::Zero(); });
   PhaseTimers accumulated;
+  Real phases_sum = 0, totals_sum = 0;
   for (int k = 0; k < 10; ++k) {
     const auto r = solver.advance(state);
     const flow::StepTimes& tm = r.times;
@@ -549,15 +550,19 @@ TEST_CASE("phase timers of a step add up to its wall time", "[flow][timers]") {
       CHECK(phase >= 0);
     // A cavity needs a pressure correction every step: the solve takes measurable time.
     CHECK(tm.pressure_solve > 0);
-    // The phases are consecutive laps of one clock (one read per lap), inside the total's own
-    // clock: what they miss is the few statements before the first lap and after the last (well
-    // under a microsecond) against a step of about half a millisecond here; 5 % leaves room for
-    // the process being descheduled just there on a loaded machine. A phase forgotten or charged
-    // twice (e.g. the solver's own right-hand side and halo split wrongly) shows as a larger gap.
     CHECK(tm.sum() <= tm.total);
-    CHECK(tm.sum() >= 0.95 * tm.total);
+    phases_sum += tm.sum();
+    totals_sum += tm.total;
     tm.accumulate(accumulated);
   }
+  // The phases are consecutive laps of one clock (one read per lap), inside the total's own clock:
+  // what they miss is the few statements before the first lap and after the last (well under a
+  // microsecond) against a step of a few tenths of a millisecond here. Over the ten steps, 5 %
+  // leaves room for the process being descheduled just there once on a loaded machine (in one step
+  // alone that can be more than 5 %). A phase forgotten or charged twice (e.g. the solver's own
+  // right-hand side and halo split wrongly) shows as a larger gap in every step.
+  CAPTURE(phases_sum, totals_sum);
+  CHECK(phases_sum >= 0.95 * totals_sum);
   CHECK(accumulated.phases().at("flow.total").calls == 10);
   CHECK(accumulated.seconds("flow.pressure_solve") > 0);
 }

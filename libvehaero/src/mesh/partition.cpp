@@ -40,6 +40,59 @@ bool known_method(const std::string& m) {
   return m == "ptscotch" || m == "average" || m == "current";
 }
 
+// Partitions the graph `adj` (this process's n rows) into nparts with PETSc's MatPartitioning of
+// type options.method; `weights` (n values) are the vertex weights PT-Scotch balances. Destroys adj
+// on every path. Returns the part of each local row.
+std::vector<int> apply_partitioning(MPI_Comm comm, Mat adj, Index n, int nparts,
+                                    const PartitionOptions& options, const std::vector<PetscInt>& weights) {
+  MatPartitioning mp = nullptr;
+  IS is = nullptr;
+  // Releases the PETSc objects on every path (a throw in between included).
+  struct Guard {
+    Mat* adj;
+    MatPartitioning* mp;
+    IS* is;
+    ~Guard() {
+      ISDestroy(is);
+      MatPartitioningDestroy(mp);
+      MatDestroy(adj);
+    }
+  } guard{&adj, &mp, &is};
+  check_petsc(MatPartitioningCreate(comm, &mp), "MatPartitioningCreate");
+  check_petsc(MatPartitioningSetAdjacency(mp, adj), "MatPartitioningSetAdjacency");
+  check_petsc(MatPartitioningSetNParts(mp, nparts), "MatPartitioningSetNParts");
+  check_petsc(MatPartitioningSetType(mp, options.method.c_str()), "MatPartitioningSetType");
+  if (options.method == "ptscotch") {
+    PetscInt* vw = nullptr;  // PETSc takes ownership
+    check_petsc(PetscMalloc1(static_cast<std::size_t>(n) + 1, &vw), "PetscMalloc1");
+    std::copy(weights.begin(), weights.end(), vw);
+    check_petsc(MatPartitioningSetVertexWeights(mp, vw), "MatPartitioningSetVertexWeights");
+    check_petsc(MatPartitioningPTScotchSetImbalance(mp, options.imbalance),
+                "MatPartitioningPTScotchSetImbalance");
+    // Quality over speed: the partition is computed once per mesh and part count.
+    check_petsc(MatPartitioningPTScotchSetStrategy(mp, MP_PTSCOTCH_QUALITY),
+                "MatPartitioningPTScotchSetStrategy");
+  }
+  // Scotch's random generator is seeded from the clock in Debian's build and carries on from one
+  // call to the next; a fixed seed, reset before every call, makes the partition a function of
+  // the input alone (as the rest of a run, and the tests, need).
+  // Scotch 7 also runs threads (as many as cores unless SCOTCH_PTHREAD_NUMBER says otherwise) whose
+  // scheduling changes the result; one thread makes it reproducible. The partition is computed once
+  // per run, so the lost speed does not matter.
+  setenv("SCOTCH_PTHREAD_NUMBER", "1", 1);
+  SCOTCH_randomSeed(static_cast<SCOTCH_Num>(kScotchSeed));
+  SCOTCH_randomReset();
+  check_petsc(MatPartitioningApply(mp, &is), "MatPartitioningApply");
+  PetscInt size = 0;
+  check_petsc(ISGetLocalSize(is, &size), "ISGetLocalSize");
+  require(size == n, "the partitioner returned {} part numbers for {} rows", size, n);
+  const PetscInt* idx = nullptr;
+  check_petsc(ISGetIndices(is, &idx), "ISGetIndices");
+  std::vector<int> part(idx, idx + n);
+  check_petsc(ISRestoreIndices(is, &idx), "ISRestoreIndices");
+  return part;
+}
+
 }  // namespace
 
 std::vector<int> node_work_weights(const DualGeometry& g, const PartitionOptions& options) {
@@ -94,53 +147,8 @@ std::vector<int> partition_nodes(const DualGeometry& g, int nparts, const Partit
     PetscFree(ja);
     check_petsc(code, "MatCreateMPIAdj");
   }
-  MatPartitioning mp = nullptr;
-  IS is = nullptr;
-  std::vector<int> part(static_cast<std::size_t>(n));
-  // Releases the PETSc objects on every path (a throw in between included).
-  struct Guard {
-    Mat* adj;
-    MatPartitioning* mp;
-    IS* is;
-    ~Guard() {
-      ISDestroy(is);
-      MatPartitioningDestroy(mp);
-      MatDestroy(adj);
-    }
-  } guard{&adj, &mp, &is};
-
-  check_petsc(MatPartitioningCreate(PETSC_COMM_SELF, &mp), "MatPartitioningCreate");
-  check_petsc(MatPartitioningSetAdjacency(mp, adj), "MatPartitioningSetAdjacency");
-  check_petsc(MatPartitioningSetNParts(mp, nparts), "MatPartitioningSetNParts");
-  check_petsc(MatPartitioningSetType(mp, options.method.c_str()), "MatPartitioningSetType");
-  if (options.method == "ptscotch") {
-    PetscInt* vw = nullptr;
-    check_petsc(PetscMalloc1(static_cast<std::size_t>(n), &vw), "PetscMalloc1");
-    std::copy(weights.begin(), weights.end(), vw);
-    check_petsc(MatPartitioningSetVertexWeights(mp, vw), "MatPartitioningSetVertexWeights");
-    check_petsc(MatPartitioningPTScotchSetImbalance(mp, options.imbalance),
-                "MatPartitioningPTScotchSetImbalance");
-    // Quality over speed: the partition is computed once per mesh and part count.
-    check_petsc(MatPartitioningPTScotchSetStrategy(mp, MP_PTSCOTCH_QUALITY),
-                "MatPartitioningPTScotchSetStrategy");
-  }
-  // Scotch's random generator is seeded from the clock in Debian's build and carries on from one
-  // call to the next; a fixed seed, reset before every call, makes the partition a function of
-  // the input alone (as the rest of a run, and the tests, need).
-  // Scotch 7 also runs threads (as many as cores unless SCOTCH_PTHREAD_NUMBER says otherwise) whose
-  // scheduling changes the result; one thread makes it reproducible. The partition is computed once
-  // per run, so the lost speed does not matter.
-  setenv("SCOTCH_PTHREAD_NUMBER", "1", 1);
-  SCOTCH_randomSeed(static_cast<SCOTCH_Num>(kScotchSeed));
-  SCOTCH_randomReset();
-  check_petsc(MatPartitioningApply(mp, &is), "MatPartitioningApply");
-  PetscInt size = 0;
-  check_petsc(ISGetLocalSize(is, &size), "ISGetLocalSize");
-  require(size == n, "the partitioner returned {} part numbers for {} nodes", size, n);
-  const PetscInt* idx = nullptr;
-  check_petsc(ISGetIndices(is, &idx), "ISGetIndices");
-  for (Index i = 0; i < n; ++i) part[i] = static_cast<int>(idx[i]);
-  check_petsc(ISRestoreIndices(is, &idx), "ISRestoreIndices");
+  const std::vector<PetscInt> vw(weights.begin(), weights.end());
+  std::vector<int> part = apply_partitioning(PETSC_COMM_SELF, adj, n, nparts, options, vw);
   for (Index i = 0; i < n; ++i)
     require(part[i] >= 0 && part[i] < nparts, "the partitioner put node {} in part {} of {}", i, part[i],
             nparts);
@@ -209,46 +217,11 @@ std::vector<int> partition_nodes_distributed(GlobalIndex num_global_nodes, Globa
     PetscFree(ja);
     check_petsc(code, "MatCreateMPIAdj");
   }
-  MatPartitioning mp = nullptr;
-  IS is = nullptr;
-  struct Guard {
-    Mat* adj;
-    MatPartitioning* mp;
-    IS* is;
-    ~Guard() {
-      ISDestroy(is);
-      MatPartitioningDestroy(mp);
-      MatDestroy(adj);
-    }
-  } guard{&adj, &mp, &is};
-  check_petsc(MatPartitioningCreate(comm.raw(), &mp), "MatPartitioningCreate");
-  check_petsc(MatPartitioningSetAdjacency(mp, adj), "MatPartitioningSetAdjacency");
-  check_petsc(MatPartitioningSetNParts(mp, nparts), "MatPartitioningSetNParts");
-  check_petsc(MatPartitioningSetType(mp, options.method.c_str()), "MatPartitioningSetType");
-  if (options.method == "ptscotch") {
-    PetscInt* vw = nullptr;
-    check_petsc(PetscMalloc1(static_cast<std::size_t>(n) + 1, &vw), "PetscMalloc1");
-    for (Index i = 0; i < n; ++i)
-      vw[i] = static_cast<PetscInt>(options.node_work + options.edge_work * (offsets[i + 1] - offsets[i]));
-    check_petsc(MatPartitioningSetVertexWeights(mp, vw), "MatPartitioningSetVertexWeights");
-    check_petsc(MatPartitioningPTScotchSetImbalance(mp, options.imbalance),
-                "MatPartitioningPTScotchSetImbalance");
-    check_petsc(MatPartitioningPTScotchSetStrategy(mp, MP_PTSCOTCH_QUALITY),
-                "MatPartitioningPTScotchSetStrategy");
-  }
-  // As in partition_nodes(): one thread and a reset seed on every rank make the result a function
-  // of the input and the rank count.
-  setenv("SCOTCH_PTHREAD_NUMBER", "1", 1);
-  SCOTCH_randomSeed(static_cast<SCOTCH_Num>(kScotchSeed));
-  SCOTCH_randomReset();
-  check_petsc(MatPartitioningApply(mp, &is), "MatPartitioningApply");
-  PetscInt size = 0;
-  check_petsc(ISGetLocalSize(is, &size), "ISGetLocalSize");
-  require(size == n, "the partitioner returned {} part numbers for {} rows", size, n);
-  const PetscInt* idx = nullptr;
-  check_petsc(ISGetIndices(is, &idx), "ISGetIndices");
-  std::vector<int> part(idx, idx + n);
-  check_petsc(ISRestoreIndices(is, &idx), "ISRestoreIndices");
+  std::vector<PetscInt> vw(static_cast<std::size_t>(n));
+  for (Index i = 0; i < n; ++i)
+    vw[static_cast<std::size_t>(i)] =
+        static_cast<PetscInt>(options.node_work + options.edge_work * (offsets[i + 1] - offsets[i]));
+  std::vector<int> part = apply_partitioning(comm.raw(), adj, n, nparts, options, vw);
   for (Index i = 0; i < n; ++i)
     require(part[i] >= 0 && part[i] < nparts, "the partitioner put node {} in part {} of {}", first_row + i,
             part[i], nparts);
