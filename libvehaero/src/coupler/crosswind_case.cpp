@@ -562,6 +562,10 @@ int run_crosswind(const CrosswindCase& c, const CrosswindRunOptions& options, co
       fmt::print(" {} {:.2e} s;", name, phase.seconds * per);
     }
     fmt::print("\n");
+    // The mesh moves every step: how often the pressure preconditioner had to be built anew.
+    const auto use = model.flow().pressure_preconditioner_use();
+    fmt::print("  pressure: {}; preconditioner built {} time(s), kept over {} re-assemblies\n",
+               model.flow().pressure_solver_description(), use.builds, use.reuses);
     f.commit();
     fmt::print("  {} at t = {:.3f} s after {:.1f} min: wrote {}, {} and the checkpoint {}\n",
                stopped ? fmt::format("stopped by signal {}", static_cast<int>(g_stop_signal))
